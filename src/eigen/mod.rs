@@ -1,13 +1,16 @@
 //! Eigen solvers: real modes of (K, M) by shift-invert Lanczos with Sturm checks
-//! ([`real_modes`]), complex modes of the friction-coupled system by projection onto them
+//! ([`real_modes`]) or by component mode synthesis ([`synthesis`], with a verified disk cache:
+//! [`mode_cache`]), complex modes of the friction-coupled system by projection onto them
 //! ([`complex_modes`]), and dense full-space references for small models ([`dense`]).
 
 pub mod complex_modes;
 pub mod dense;
 pub mod factor;
+pub mod mode_cache;
 pub mod real_modes;
 pub mod real_schur;
 pub mod sparse_ops;
+pub mod synthesis;
 
 pub use complex_modes::{complex_modes, project, projected_modes, ComplexMode, ComplexModes};
 pub use real_modes::{real_modes, real_modes_with_progress, Progress, RealModeSettings, RealModes};

@@ -19,18 +19,19 @@ pub fn matvec(a: &SparseColMat<usize, f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// A X for a column-compressed A and dense X (column by column).
+/// A X for a column-compressed A and dense X (columns in parallel).
 pub fn matmat(a: &SparseColMat<usize, f64>, x: &Mat<f64>) -> Mat<f64> {
-    let mut out = Mat::<f64>::zeros(a.nrows(), x.ncols());
-    let mut y = vec![0.0; a.nrows()];
-    for k in 0..x.ncols() {
-        let column: Vec<f64> = (0..x.nrows()).map(|i| x[(i, k)]).collect();
-        matvec(a, &column, &mut y);
-        for (i, v) in y.iter().enumerate() {
-            out[(i, k)] = *v;
-        }
-    }
-    out
+    use rayon::prelude::*;
+    let columns: Vec<Vec<f64>> = (0..x.ncols())
+        .into_par_iter()
+        .map(|k| {
+            let column: Vec<f64> = (0..x.nrows()).map(|i| x[(i, k)]).collect();
+            let mut y = vec![0.0; a.nrows()];
+            matvec(a, &column, &mut y);
+            y
+        })
+        .collect();
+    Mat::from_fn(a.nrows(), x.ncols(), |i, k| columns[k][i])
 }
 
 /// Euclidean dot product.

@@ -114,6 +114,17 @@ impl DofMap {
         (node, dof - self.first_dof[node])
     }
 
+    /// The same numbering with only the equations flagged in `keep` left free (every other
+    /// DOF fixed); equations keep their relative order, so local equation i is the i-th kept
+    /// global one. Used to cut a component out of an assembled system.
+    pub fn restricted(&self, keep: &[bool]) -> DofMap {
+        assert_eq!(keep.len(), self.equation_count(), "one flag per equation");
+        let fixed: Vec<usize> = (0..self.dof_count())
+            .filter(|&dof| self.equation[dof].is_none_or(|eq| !keep[eq]))
+            .collect();
+        DofMap::new(&self.kinds, &fixed)
+    }
+
     /// The all-DOF index of each equation.
     pub fn dof_of_equation(&self) -> &[usize] {
         &self.dof_of_equation

@@ -12,10 +12,11 @@ use std::time::Instant;
 use faer::{c64, Mat};
 use serde::Serialize;
 
-use super::config::StabilityConfig;
+use super::config::{RealModeMethod, StabilityConfig};
 use super::contact::{creep_direction, WheelContact};
 use super::model::{build_stability_model, NormalForceSource, StabilityModel};
 use super::operating_point::{OperatingPoint, WheelInput};
+use super::synthesis::{synthesized_modes, SynthesisSummary};
 use crate::eigen::sparse_ops::matvec;
 use crate::eigen::{
     project, projected_modes, real_modes_with_progress, ComplexMode, Progress, RealModeSettings,
@@ -78,6 +79,10 @@ pub struct SolveSummary {
     pub shifts: usize,
     /// Worst relative residual of the dense complex (companion) solve.
     pub complex_residual: f64,
+    /// How the real modes were found: "component_synthesis" or "lanczos".
+    pub real_mode_method: RealModeMethod,
+    /// The component mode synthesis, when used.
+    pub synthesis: Option<SynthesisSummary>,
     /// Wall-clock seconds: build, assembly, real modes, complex modes.
     pub seconds: BTreeMap<String, f64>,
 }
@@ -146,6 +151,9 @@ pub struct PreparedAnalysis {
     normal_projections: [Vec<f64>; 2],
     groups: Vec<usize>,
     seconds: BTreeMap<String, f64>,
+    synthesis: Option<SynthesisSummary>,
+    /// Doubts of the real-mode solve, repeated in every report.
+    real_mode_warnings: Vec<String>,
 }
 
 impl PreparedAnalysis {
@@ -164,12 +172,22 @@ impl PreparedAnalysis {
         let system = built.model.assemble().map_err(|e| e.to_string())?;
         seconds.insert("assembly".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let settings = RealModeSettings {
-            max_frequency_hz: config.solver.f_extract_hz,
-            ..config.solver.lanczos.clone()
+        let (real, synthesis) = match config.solver.real_modes {
+            RealModeMethod::ComponentSynthesis => {
+                let (real, summary) = synthesized_modes(&built, &system, config, progress)?;
+                (real, Some(summary))
+            }
+            RealModeMethod::Lanczos => {
+                let settings = RealModeSettings {
+                    max_frequency_hz: config.solver.f_extract_hz,
+                    ..config.solver.lanczos.clone()
+                };
+                let real = real_modes_with_progress(&system, &settings, progress)
+                    .map_err(|e| e.to_string())?;
+                (real, None)
+            }
         };
-        let real =
-            real_modes_with_progress(&system, &settings, progress).map_err(|e| e.to_string())?;
+        let real_mode_warnings = real_mode_warnings(&real, config);
         seconds.insert("real_modes".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
         let phi = &real.shapes;
@@ -200,6 +218,8 @@ impl PreparedAnalysis {
             normal_projections,
             groups,
             seconds,
+            synthesis,
+            real_mode_warnings,
         })
     }
 
@@ -288,7 +308,7 @@ impl PreparedAnalysis {
         let least = modes
             .iter()
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
-        let mut warnings = Vec::new();
+        let mut warnings = self.real_mode_warnings.clone();
         if complex.worst_residual > 1e-8 {
             warnings.push(format!(
                 "the dense complex solve has an eigenvector residual of {:.1e} (repeated or near-defective mode pairs); eigenvalues are reliable, energy shares of such pairs less so",
@@ -307,6 +327,8 @@ impl PreparedAnalysis {
             worst_residual: self.real.residuals.iter().copied().fold(0.0, f64::max),
             shifts: self.real.shifts.len(),
             complex_residual: complex.worst_residual,
+            real_mode_method: self.config.solver.real_modes,
+            synthesis: self.synthesis.clone(),
             seconds,
         };
         Ok(StabilityReport {
@@ -338,6 +360,37 @@ impl PreparedAnalysis {
         &self.built
     }
 }
+
+/// What a user should know about the real modes: a synthesis that found fewer modes below
+/// f_extract than the inertia count (the missing ones sit just below f_extract, above the
+/// reporting band), or modes whose residual exceeds the Lanczos acceptance bound.
+fn real_mode_warnings(real: &RealModes, config: &StabilityConfig) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let sturm = &real.sturm;
+    if sturm.found != sturm.expected {
+        warnings.push(format!(
+            "the real-mode basis holds {} of the {} modes below f_extract = {} Hz (inertia count); the missing ones lie just below f_extract: raise solver.component_cutoff_factor or use solver.real_modes = \"lanczos\"",
+            sturm.found, sturm.expected, config.solver.f_extract_hz
+        ));
+    }
+    let band_top = config.solver.f_max_hz;
+    let worst_in_band = real
+        .frequencies_hz()
+        .iter()
+        .zip(&real.residuals)
+        .filter(|(f, _)| **f <= band_top)
+        .map(|(_, r)| *r)
+        .fold(0.0, f64::max);
+    if worst_in_band > SYNTHESIS_RESIDUAL_WARNING {
+        warnings.push(format!(
+            "a real mode below f_max has the residual {worst_in_band:.1e} (above {SYNTHESIS_RESIDUAL_WARNING:.0e}): raise solver.component_cutoff_factor"
+        ));
+    }
+    warnings
+}
+
+/// Residual of a real mode in the reporting band above which the report warns.
+const SYNTHESIS_RESIDUAL_WARNING: f64 = 1e-3;
 
 /// Φᵀ v for a functional v given over all-DOF indices (fixed DOFs drop out).
 fn project_functional(system: &SystemMatrices, phi: &Mat<f64>, v: &DofCombination) -> Vec<f64> {

@@ -51,8 +51,27 @@ pub struct SolverSettings {
     pub f_extract_hz: f64,
     /// A mode is reported unstable when ξ is below this (−1e−6).
     pub unstable_below: f64,
+    /// How the real modes of the coupled model are found.
+    pub real_modes: RealModeMethod,
+    /// Component mode synthesis keeps each component's modes up to this multiple of
+    /// `f_extract_hz` (≥ 1).
+    pub component_cutoff_factor: f64,
+    /// Keep component modes in the disk cache (`$CORRUGATION_CACHE_DIR`, else
+    /// `~/.cache/corrugation`); cached modes are re-verified before use.
+    pub component_cache: bool,
     /// Lanczos settings (its `max_frequency_hz` is replaced by `f_extract_hz`).
     pub lanczos: RealModeSettings,
+}
+
+/// How the real modes of the coupled wheelset–track model are found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RealModeMethod {
+    /// Modes of the wheelset and of the track separately (cached), joined through the contact
+    /// springs by Rayleigh–Ritz with residual vectors: fast, and the same model.
+    ComponentSynthesis,
+    /// Shift-invert Lanczos on the whole coupled model: the reference.
+    Lanczos,
 }
 
 impl Default for SolverSettings {
@@ -62,6 +81,9 @@ impl Default for SolverSettings {
             f_max_hz: 1200.0,
             f_extract_hz: 1800.0,
             unstable_below: -1e-6,
+            real_modes: RealModeMethod::ComponentSynthesis,
+            component_cutoff_factor: 1.5,
+            component_cache: true,
             lanczos: RealModeSettings::default(),
         }
     }
@@ -130,6 +152,12 @@ impl StabilityConfig {
             return Err(format!(
                 "f_extract_hz must be ≥ f_max_hz ({} Hz), got {}",
                 s.f_max_hz, s.f_extract_hz
+            ));
+        }
+        if !(s.component_cutoff_factor.is_finite() && s.component_cutoff_factor >= 1.0) {
+            return Err(format!(
+                "component_cutoff_factor must be ≥ 1, got {}",
+                s.component_cutoff_factor
             ));
         }
         self.track.validate()

@@ -11,6 +11,7 @@ pub mod contact;
 pub mod model;
 pub mod operating_point;
 pub mod plot;
+pub mod synthesis;
 pub mod vtk;
 
 pub use analysis::{analyse, ModeReport, PreparedAnalysis, Shares, StabilityReport};

@@ -42,6 +42,9 @@ pub struct StabilityModel {
     /// Lateral and vertical gap (m) between the wheel and rail contact points as meshed (the
     /// wheelset sits centred; the contact spring joins the two points).
     pub contact_point_gaps_m: [[f64; 2]; 2],
+    /// Indices in `model.springs` of the high and low contact springs (the only springs that
+    /// join the wheelset to the track).
+    pub contact_springs: [usize; 2],
 }
 
 /// Builds the model of `op` under `config`.
@@ -146,6 +149,7 @@ pub fn build_stability_model(
             )
         };
     let mut gaps = [[0.0; 2]; 2];
+    let mut contact_springs = [0; 2];
     for (j, contact) in contacts.iter().enumerate() {
         let (rail_attachment, rail_at, _) = track
             .rail(contact.side)
@@ -157,6 +161,7 @@ pub fn build_stability_model(
             .map_err(|e| e.to_string())?;
         gaps[j] = [tread[1] - rail_at[1], tread[2] - rail_at[2]];
         let k_n = contact.normal_stiffness_n_per_m;
+        contact_springs[j] = model.springs.len();
         model.springs.push(SpringDashpot {
             a: wheel_attachment.clone(),
             b: Some(rail_attachment.clone()),
@@ -181,5 +186,6 @@ pub fn build_stability_model(
         contacts,
         normal_force_source: source,
         contact_point_gaps_m: gaps,
+        contact_springs,
     })
 }

@@ -1,0 +1,237 @@
+//! Component mode synthesis: the real modes of a system made of components joined by a few
+//! springs, from the modes of each component.
+//!
+//! Each component i (its equations E_i, no stiffness or mass coupling to the others) brings a
+//! basis Ψ_i = [Φ_i, R_i]: its free-interface modes Φ_i up to a cutoff above the band of
+//! interest, and residual (static) vectors R_i = (K_i − σ M_i)⁻¹ F_i for the unit loads F_i at
+//! the joints, M-orthogonalised against Φ_i. The residual vectors restore the joints' static
+//! flexibility that the truncated modes miss (MacNeal 1971, *Comput. Struct.* 1; Rubin 1975,
+//! *AIAA J.* 13; Craig & Kurdila, *Fundamentals of Structural Dynamics*, 2nd ed., §18.4).
+//! The coupled system (with its joint springs) is then solved by Rayleigh–Ritz on
+//! Ψ = blockdiag(Ψ_i): Ψᵀ K Ψ y = λ Ψᵀ M Ψ y.
+//!
+//! Checks: by the Courant–Fischer theorem the k-th Ritz value is never below the k-th
+//! eigenvalue, so fewer Ritz values than eigenvalues can lie below ω_max²; the inertia of the
+//! coupled K − ω_max² M (one sparse LDLᵀ) gives the true count, and every synthesised mode's
+//! true residual ‖Kφ − λMφ‖ / ‖Kφ‖ is measured on the full matrices.
+
+use std::time::Instant;
+
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::Mat;
+
+use super::dense::symmetric_eigen;
+use super::factor::PencilAnalysis;
+use super::real_modes::{RealModes, SturmCheck};
+use super::sparse_ops::{dot, matmat, matvec, norm};
+use super::EigenError;
+use crate::fe::SystemMatrices;
+
+/// A component's Ritz basis, in its own (local) equation numbering.
+#[derive(Debug, Clone)]
+pub struct ComponentBasis {
+    /// Global equation of each local row, ascending.
+    pub equations: Vec<usize>,
+    /// Basis vectors (local equations × vectors), M-orthonormal.
+    pub vectors: Mat<f64>,
+}
+
+/// The equations of `system` flagged in `keep`, as a system of their own (every other DOF
+/// fixed; the rows and columns of K, M, C and K_f restricted to them).
+pub fn sub_system(system: &SystemMatrices, keep: &[bool]) -> SystemMatrices {
+    let dofs = system.dofs.restricted(keep);
+    let mut local = vec![None; keep.len()];
+    let mut count = 0;
+    for (eq, &k) in keep.iter().enumerate() {
+        if k {
+            local[eq] = Some(count);
+            count += 1;
+        }
+    }
+    SystemMatrices {
+        mass: restrict(&system.mass, &local, count),
+        damping: restrict(&system.damping, &local, count),
+        stiffness: restrict(&system.stiffness, &local, count),
+        friction_stiffness: restrict(&system.friction_stiffness, &local, count),
+        dofs,
+    }
+}
+
+/// Rows and columns of `a` with a local number; the map is monotone, so row indices stay
+/// sorted and two matrices of one pattern keep one pattern.
+fn restrict(
+    a: &SparseColMat<usize, f64>,
+    local: &[Option<usize>],
+    count: usize,
+) -> SparseColMat<usize, f64> {
+    let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    let mut new_ptr = Vec::with_capacity(count + 1);
+    let (mut new_rows, mut new_values) = (Vec::new(), Vec::new());
+    new_ptr.push(0);
+    for (j, lj) in local.iter().enumerate() {
+        if lj.is_none() {
+            continue;
+        }
+        for p in col_ptr[j]..col_ptr[j + 1] {
+            if let Some(li) = local[row_idx[p]] {
+                new_rows.push(li);
+                new_values.push(values[p]);
+            }
+        }
+        new_ptr.push(new_rows.len());
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(count, count, new_ptr, None, new_rows);
+    SparseColMat::new(symbolic, new_values)
+}
+
+/// Residual vectors of a component for the loads `loads` (local equation vectors): the block
+/// Krylov sequence R₁ = (K − σM)⁻¹ F, R_{d+1} = (K − σM)⁻¹ M R_d to `depth` blocks (Wilson's
+/// load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982, *Earthq. Eng. Struct. Dyn.* 10),
+/// each M-orthogonalised (twice) against `modes` and the vectors before it, and M-normalised.
+/// With the modes Φ removed, R₁ is the residual flexibility Σ_{k>m} φ_k φ_kᵀ F / (λ_k − σ) and
+/// R₂ its first dynamic correction, so the joint's response at frequency ω is captured to
+/// O(((ω² − σ)/λ_{m+1})²). Vectors already spanned (remainder below 1e-8) are dropped.
+pub fn residual_vectors(
+    component: &SystemMatrices,
+    modes: &Mat<f64>,
+    loads: &[Vec<f64>],
+    shift: f64,
+    depth: usize,
+) -> Result<Mat<f64>, EigenError> {
+    let analysis = PencilAnalysis::new(&component.stiffness, &component.mass)?;
+    let factor = analysis.factor(shift)?;
+    let n = component.size();
+    let mass_modes = matmat(&component.mass, modes);
+    let mut kept: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut block: Vec<Vec<f64>> = loads.to_vec();
+    for _level in 0..depth {
+        let mut next = Vec::new();
+        for rhs in &block {
+            let mut x = rhs.clone();
+            factor.solve_vector(&mut x);
+            let mut mx = vec![0.0; n];
+            matvec(&component.mass, &x, &mut mx);
+            let before = dot(&x, &mx).max(0.0).sqrt();
+            for _pass in 0..2 {
+                let c = mass_modes.transpose() * Mat::from_fn(n, 1, |i, _| x[i]);
+                let correction = modes * &c;
+                x.iter_mut()
+                    .enumerate()
+                    .for_each(|(i, v)| *v -= correction[(i, 0)]);
+                for (q, mq) in &kept {
+                    let c = dot(mq, &x);
+                    x.iter_mut().zip(q).for_each(|(v, qi)| *v -= c * qi);
+                }
+            }
+            matvec(&component.mass, &x, &mut mx);
+            let after = dot(&x, &mx).max(0.0).sqrt();
+            if before > 0.0 && after > 1e-8 * before {
+                x.iter_mut().for_each(|v| *v /= after);
+                mx.iter_mut().for_each(|v| *v /= after);
+                next.push(mx.clone());
+                kept.push((x, mx));
+            }
+        }
+        block = next;
+    }
+    Ok(Mat::from_fn(n, kept.len(), |i, k| kept[k].0[i]))
+}
+
+/// The modes of the coupled `system` with f ≤ `max_frequency_hz`, by Rayleigh–Ritz on the
+/// block-diagonal basis of `components` (which must cover every equation exactly once).
+pub fn synthesize(
+    system: &SystemMatrices,
+    components: &[ComponentBasis],
+    max_frequency_hz: f64,
+) -> Result<RealModes, EigenError> {
+    let start = Instant::now();
+    let n = system.size();
+    let mut covered = vec![false; n];
+    for c in components {
+        for &eq in &c.equations {
+            if eq >= n || covered[eq] {
+                return Err(EigenError::Input(format!(
+                    "component bases must cover each equation once (equation {eq})"
+                )));
+            }
+            covered[eq] = true;
+        }
+        if c.vectors.nrows() != c.equations.len() {
+            return Err(EigenError::Input(
+                "a component basis has the wrong number of rows".into(),
+            ));
+        }
+    }
+    if covered.iter().any(|&c| !c) {
+        return Err(EigenError::Input(
+            "component bases leave equations uncovered".into(),
+        ));
+    }
+    let m: usize = components.iter().map(|c| c.vectors.ncols()).sum();
+    let mut psi = Mat::<f64>::zeros(n, m);
+    let mut col = 0;
+    for c in components {
+        for k in 0..c.vectors.ncols() {
+            for (i, &eq) in c.equations.iter().enumerate() {
+                psi[(eq, col)] = c.vectors[(i, k)];
+            }
+            col += 1;
+        }
+    }
+    let k_r = psi.transpose() * matmat(&system.stiffness, &psi);
+    let m_r = psi.transpose() * matmat(&system.mass, &psi);
+    let departure = (0..m)
+        .flat_map(|i| (0..m).map(move |j| (i, j)))
+        .map(|(i, j)| (m_r[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs())
+        .fold(0.0, f64::max);
+    if departure > 1e-8 {
+        return Err(EigenError::Input(format!(
+            "the component bases are not M-orthonormal (|ΨᵀMΨ − I| = {departure:.1e}): components must not share mass"
+        )));
+    }
+    let symmetric =
+        nalgebra::DMatrix::<f64>::from_fn(m, m, |i, j| 0.5 * (k_r[(i, j)] + k_r[(j, i)]));
+    let (values, y) = symmetric_eigen(symmetric);
+    let omega_max = 2.0 * std::f64::consts::PI * max_frequency_hz;
+    let upper = omega_max * omega_max;
+    let selected: Vec<usize> = (0..m).filter(|&k| values[k] < upper).collect();
+    let y_selected = Mat::<f64>::from_fn(m, selected.len(), |i, k| y[(i, selected[k])]);
+    let shapes = &psi * &y_selected;
+    let eigenvalues: Vec<f64> = selected.iter().map(|&k| values[k]).collect();
+
+    let t = Instant::now();
+    let analysis = PencilAnalysis::new(&system.stiffness, &system.mass)?;
+    let expected = analysis.factor(upper)?.negative_pivots;
+    let factorization_seconds = t.elapsed().as_secs_f64();
+    let floor = 0.01 * upper;
+    let residuals = (0..shapes.ncols())
+        .map(|k| {
+            let phi: Vec<f64> = (0..n).map(|i| shapes[(i, k)]).collect();
+            let (mut kp, mut mp) = (vec![0.0; n], vec![0.0; n]);
+            matvec(&system.stiffness, &phi, &mut kp);
+            matvec(&system.mass, &phi, &mut mp);
+            let reference = norm(&kp).max(eigenvalues[k].abs().max(floor) * norm(&mp));
+            let r: Vec<f64> = kp
+                .iter()
+                .zip(&mp)
+                .map(|(a, b)| a - eigenvalues[k] * b)
+                .collect();
+            norm(&r) / reference.max(f64::MIN_POSITIVE)
+        })
+        .collect();
+    Ok(RealModes {
+        sturm: SturmCheck {
+            lower_shift: -floor,
+            upper_shift: upper,
+            expected,
+            found: eigenvalues.len(),
+        },
+        eigenvalues,
+        shapes,
+        residuals,
+        shifts: Vec::new(),
+        factorization_seconds,
+        total_seconds: start.elapsed().as_secs_f64(),
+        factor_nonzeros: analysis.factor_nonzeros(),
+    })
+}

@@ -1,0 +1,207 @@
+//! Real modes of the wheelset–track model by component mode synthesis
+//! ([`crate::eigen::synthesis`]): the wheelset and the track are joined only by the two
+//! contact springs, so each is solved alone — its modes do not depend on the operating point
+//! and are cached on disk — and the coupled modes follow from a small Rayleigh–Ritz problem on
+//! the component modes plus the residual vectors of unit loads at the four contact points
+//! (three directions each, two Krylov blocks).
+
+use std::time::Instant;
+
+use faer::Mat;
+
+use super::config::StabilityConfig;
+use super::model::StabilityModel;
+use crate::eigen::synthesis::{residual_vectors, sub_system, synthesize, ComponentBasis};
+use crate::eigen::{mode_cache, real_modes_with_progress, Progress, RealModeSettings, RealModes};
+use crate::fe::point::relative_along;
+use crate::fe::SystemMatrices;
+use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
+
+/// Krylov blocks of residual vectors per contact load (static flexibility and its first
+/// dynamic correction).
+const RESIDUAL_DEPTH: usize = 4;
+
+/// What the synthesis did, for the report.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SynthesisSummary {
+    /// Per component ("wheelset", "track"): equations, modes kept, residual vectors, whether
+    /// the modes came from the cache, seconds.
+    pub components: Vec<ComponentSummary>,
+    /// Size of the Rayleigh–Ritz problem.
+    pub ritz_size: usize,
+}
+
+/// One component of the synthesis.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ComponentSummary {
+    /// "wheelset" or "track".
+    pub name: String,
+    /// Equations of the component.
+    pub equations: usize,
+    /// Component modes kept (to cutoff).
+    pub modes: usize,
+    /// Residual vectors added.
+    pub residual_vectors: usize,
+    /// Modes read from the verified cache.
+    pub from_cache: bool,
+    /// Seconds for the component's modes.
+    pub seconds: f64,
+}
+
+/// The coupled model's real modes to `config.solver.f_extract_hz` by synthesis; `system` is
+/// the assembled coupled model of `built`.
+pub fn synthesized_modes(
+    built: &StabilityModel,
+    system: &SystemMatrices,
+    config: &StabilityConfig,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<(RealModes, SynthesisSummary), String> {
+    let mut uncoupled = built.model.clone();
+    let mut contact_springs = built.contact_springs;
+    contact_springs.sort_unstable();
+    for &i in contact_springs.iter().rev() {
+        uncoupled.springs.remove(i);
+    }
+    let free = uncoupled.assemble().map_err(|e| e.to_string())?;
+    if free.size() != system.size() {
+        return Err("the uncoupled model numbers its equations differently".into());
+    }
+    let in_wheelset = wheelset_equations(built, &free);
+    check_uncoupled(&free, &in_wheelset)?;
+    let cutoff_hz = config.solver.f_extract_hz * config.solver.component_cutoff_factor;
+    let settings = RealModeSettings {
+        max_frequency_hz: cutoff_hz,
+        ..config.solver.lanczos.clone()
+    };
+    let omega_cut = 2.0 * std::f64::consts::PI * cutoff_hz;
+    // Near-static (1 % of the cutoff frequency), only to keep the free wheelset regular.
+    let static_shift = -1e-4 * omega_cut * omega_cut;
+    let loads = contact_loads(built, &free);
+    let cache_dir = config
+        .solver
+        .component_cache
+        .then(mode_cache::default_cache_dir)
+        .flatten();
+    let mut bases = Vec::new();
+    let mut summaries = Vec::new();
+    for (name, wanted) in [("wheelset", true), ("track", false)] {
+        let t = Instant::now();
+        let keep: Vec<bool> = in_wheelset.iter().map(|&w| w == wanted).collect();
+        let equations: Vec<usize> = (0..keep.len()).filter(|&e| keep[e]).collect();
+        let component = sub_system(&free, &keep);
+        let key = mode_cache::cache_key(&component, &settings);
+        let cached = cache_dir
+            .as_deref()
+            .and_then(|dir| mode_cache::load(dir, &key, &component, settings.residual_tolerance));
+        let from_cache = cached.is_some();
+        let modes = match cached {
+            Some(modes) => modes,
+            None => {
+                let modes = real_modes_with_progress(&component, &settings, progress)
+                    .map_err(|e| format!("{name} modes: {e}"))?;
+                if let Some(dir) = &cache_dir {
+                    // A failed store only costs a recomputation next time.
+                    let _ = mode_cache::store(dir, &key, &modes);
+                }
+                modes
+            }
+        };
+        let local_loads: Vec<Vec<f64>> = loads
+            .iter()
+            .map(|g| equations.iter().map(|&e| g[e]).collect::<Vec<f64>>())
+            .filter(|g: &Vec<f64>| g.iter().any(|&v| v != 0.0))
+            .collect();
+        let residual = residual_vectors(
+            &component,
+            &modes.shapes,
+            &local_loads,
+            static_shift,
+            RESIDUAL_DEPTH,
+        )
+        .map_err(|e| format!("{name} residual vectors: {e}"))?;
+        let (n, m, r) = (equations.len(), modes.len(), residual.ncols());
+        let vectors = Mat::from_fn(n, m + r, |i, k| {
+            if k < m {
+                modes.shapes[(i, k)]
+            } else {
+                residual[(i, k - m)]
+            }
+        });
+        summaries.push(ComponentSummary {
+            name: name.to_string(),
+            equations: n,
+            modes: m,
+            residual_vectors: r,
+            from_cache,
+            seconds: t.elapsed().as_secs_f64(),
+        });
+        bases.push(ComponentBasis { equations, vectors });
+    }
+    let ritz_size = bases.iter().map(|b| b.vectors.ncols()).sum();
+    let modes =
+        synthesize(system, &bases, config.solver.f_extract_hz).map_err(|e| e.to_string())?;
+    Ok((
+        modes,
+        SynthesisSummary {
+            components: summaries,
+            ritz_size,
+        },
+    ))
+}
+
+/// Whether each equation belongs to the wheelset (its three groups) or the track.
+fn wheelset_equations(built: &StabilityModel, system: &SystemMatrices) -> Vec<bool> {
+    let names = built.model.group_names();
+    let node_groups = built.model.node_groups();
+    system
+        .dofs
+        .dof_of_equation()
+        .iter()
+        .map(|&d| {
+            let group = names[node_groups[system.dofs.node_and_component(d).0]].as_str();
+            [HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP, AXLE_GROUP].contains(&group)
+        })
+        .collect()
+}
+
+/// Errors when anything but the contact springs joins wheelset and track.
+fn check_uncoupled(free: &SystemMatrices, in_wheelset: &[bool]) -> Result<(), String> {
+    for a in [&free.stiffness, &free.mass, &free.damping] {
+        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        for j in 0..a.ncols() {
+            for p in col_ptr[j]..col_ptr[j + 1] {
+                if values[p] != 0.0 && in_wheelset[row_idx[p]] != in_wheelset[j] {
+                    return Err(
+                        "the wheelset and the track are joined by more than the contact springs: use solver.real_modes = \"lanczos\"".into(),
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Unit loads along x, y and z at the wheel and rail points of both contacts, as equation
+/// vectors (each touches one component only).
+fn contact_loads(built: &StabilityModel, system: &SystemMatrices) -> Vec<Vec<f64>> {
+    let mut loads = Vec::new();
+    for coupling in &built.model.friction_couplings {
+        for point in [Some(&coupling.normal_a), coupling.normal_b.as_ref()]
+            .into_iter()
+            .flatten()
+        {
+            for axis in 0..3 {
+                let mut direction = [0.0; 3];
+                direction[axis] = 1.0;
+                let mut load = vec![0.0; system.size()];
+                for (dof, w) in relative_along(point, None, direction) {
+                    if let Some(eq) = system.dofs.equation(dof) {
+                        load[eq] += w;
+                    }
+                }
+                loads.push(load);
+            }
+        }
+    }
+    loads
+}
