@@ -216,6 +216,19 @@ fn main() {
         format!("real modes to {} Hz", more_modes.solver.f_extract_hz),
         more_modes,
     ));
+    let mut lanczos = config.clone();
+    lanczos.solver.real_modes = corrugation::stability::config::RealModeMethod::Lanczos;
+    variants.push(("whole-model Lanczos (no synthesis)".into(), lanczos));
+    let mut more_component_modes = config.clone();
+    more_component_modes.solver.component_cutoff_factor =
+        2.0 * config.solver.component_cutoff_factor;
+    variants.push((
+        format!(
+            "component modes to {} × f_extract",
+            more_component_modes.solver.component_cutoff_factor
+        ),
+        more_component_modes,
+    ));
     let mut finer_wheel = config.clone();
     finer_wheel.wheelset.n_theta = 40;
     finer_wheel.wheelset.element_size_m = 0.015;

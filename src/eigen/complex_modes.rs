@@ -205,7 +205,7 @@ fn check_eigenpairs(a: MatRef<'_, f64>, s: &[c64], u: &[Vec<c64>]) -> Result<f64
 }
 
 /// Scales a complex vector so its largest-magnitude component is exactly 1.
-fn normalised(mut v: Vec<c64>) -> Vec<c64> {
+pub fn normalised(mut v: Vec<c64>) -> Vec<c64> {
     let pivot = v
         .iter()
         .copied()

@@ -17,10 +17,10 @@ use super::contact::{creep_direction, WheelContact};
 use super::model::{build_stability_model, NormalForceSource, StabilityModel};
 use super::operating_point::{OperatingPoint, WheelInput};
 use super::synthesis::{synthesized_modes, SynthesisSummary};
-use crate::eigen::sparse_ops::matvec;
+use crate::eigen::complex_modes::{companion_modes, normalised};
+use crate::eigen::sparse_ops::matmat;
 use crate::eigen::{
-    project, projected_modes, real_modes_with_progress, ComplexMode, Progress, RealModeSettings,
-    RealModes,
+    project, real_modes_with_progress, ComplexMode, Progress, RealModeSettings, RealModes,
 };
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
@@ -149,7 +149,9 @@ pub struct PreparedAnalysis {
     k_r: Mat<f64>,
     /// Φᵀ g_j (normal functional) per contact.
     normal_projections: [Vec<f64>; 2],
-    groups: Vec<usize>,
+    /// B_g = Φ_gᵀ (MΦ)_g per component g (rows of component g only): the kinetic energy of
+    /// component g in a mode of modal coordinates q is Re(qᴴ B_g q).
+    component_mass: Vec<Mat<f64>>,
     seconds: BTreeMap<String, f64>,
     synthesis: Option<SynthesisSummary>,
     /// Doubts of the real-mode solve, repeated in every report.
@@ -191,8 +193,9 @@ impl PreparedAnalysis {
         seconds.insert("real_modes".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
         let phi = &real.shapes;
+        let mass_phi = matmat(&system.mass, phi);
         let (m_r, c_r, k_r) = (
-            project(&system.mass, phi),
+            phi.transpose() * &mass_phi,
             project(&system.damping, phi),
             project(&system.stiffness, phi),
         );
@@ -205,8 +208,9 @@ impl PreparedAnalysis {
             );
             project_functional(&system, phi, &g)
         });
-        seconds.insert("projection".to_string(), t.elapsed().as_secs_f64());
         let groups = share_groups(&built, &system);
+        let component_mass = component_mass_matrices(phi, &mass_phi, &groups);
+        seconds.insert("projection".to_string(), t.elapsed().as_secs_f64());
         Ok(PreparedAnalysis {
             config: config.clone(),
             built,
@@ -216,7 +220,7 @@ impl PreparedAnalysis {
             c_r,
             k_r,
             normal_projections,
-            groups,
+            component_mass,
             seconds,
             synthesis,
             real_mode_warnings,
@@ -277,34 +281,28 @@ impl PreparedAnalysis {
                 }
             }
         }
-        let complex = projected_modes(phi, self.m_r.as_ref(), self.c_r.as_ref(), k_total.as_ref())
+        let complex = companion_modes(self.m_r.as_ref(), self.c_r.as_ref(), k_total.as_ref())
             .map_err(|e| e.to_string())?;
-        let mut seconds = self.seconds.clone();
-        seconds.insert("complex_modes".to_string(), t.elapsed().as_secs_f64());
         let band = &self.config.solver;
         let in_band: Vec<&ComplexMode> = complex
             .modes
             .iter()
             .filter(|m| m.frequency_hz >= band.f_min_hz && m.frequency_hz <= band.f_max_hz)
             .collect();
+        let energies = component_energies(&self.component_mass, &in_band);
         let modes: Vec<ModeReport> = in_band
             .iter()
-            .map(|m| {
-                mode_report(
-                    m,
-                    &self.system,
-                    &self.groups,
-                    op.speed_mps,
-                    band.unstable_below,
-                )
-            })
+            .zip(energies)
+            .map(|(m, energy)| mode_report(m, energy, op.speed_mps, band.unstable_below))
             .collect();
         let unstable_shapes = modes
             .iter()
             .enumerate()
             .filter(|(_, m)| m.unstable)
-            .map(|(i, _)| (i, in_band[i].shape.clone()))
+            .map(|(i, _)| (i, physical_shape(phi, &in_band[i].coordinates)))
             .collect();
+        let mut seconds = self.seconds.clone();
+        seconds.insert("complex_modes".to_string(), t.elapsed().as_secs_f64());
         let least = modes
             .iter()
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
@@ -436,23 +434,49 @@ const COMPONENTS: [&str; 6] = [
     "sleepers",
 ];
 
-fn mode_report(
-    mode: &ComplexMode,
-    system: &SystemMatrices,
-    groups: &[usize],
-    speed_mps: f64,
-    threshold: f64,
-) -> ModeReport {
-    let n = mode.shape.len();
-    let (re, im): (Vec<f64>, Vec<f64>) = mode.shape.iter().map(|z| (z.re, z.im)).unzip();
-    let (mut m_re, mut m_im) = (vec![0.0; n], vec![0.0; n]);
-    matvec(&system.mass, &re, &mut m_re);
-    matvec(&system.mass, &im, &mut m_im);
-    let mut energy = [0.0; 6];
-    for i in 0..n {
-        let m_phi = c64::new(m_re[i], m_im[i]);
-        energy[groups[i]] += (mode.shape[i].conj() * m_phi).re;
+/// B_g = Φ_gᵀ (MΦ)_g for every component g of `groups`.
+fn component_mass_matrices(phi: &Mat<f64>, mass_phi: &Mat<f64>, groups: &[usize]) -> Vec<Mat<f64>> {
+    (0..COMPONENTS.len())
+        .map(|g| {
+            let rows: Vec<usize> = (0..groups.len()).filter(|&i| groups[i] == g).collect();
+            let pick = |a: &Mat<f64>| Mat::from_fn(rows.len(), a.ncols(), |r, k| a[(rows[r], k)]);
+            pick(phi).transpose() * pick(mass_phi)
+        })
+        .collect()
+}
+
+/// Kinetic energy Re(qᴴ B_g q) = q_reᵀ B_g q_re + q_imᵀ B_g q_im of every component in every
+/// mode (B_g real), by matrix products over all modes at once.
+fn component_energies(component_mass: &[Mat<f64>], modes: &[&ComplexMode]) -> Vec<[f64; 6]> {
+    let size = component_mass.first().map_or(0, |b| b.nrows());
+    let q_re = Mat::from_fn(size, modes.len(), |i, k| modes[k].coordinates[i].re);
+    let q_im = Mat::from_fn(size, modes.len(), |i, k| modes[k].coordinates[i].im);
+    let mut energies = vec![[0.0; 6]; modes.len()];
+    for (g, b) in component_mass.iter().enumerate() {
+        let (b_re, b_im) = (b * &q_re, b * &q_im);
+        for (k, energy) in energies.iter_mut().enumerate() {
+            energy[g] = (0..size)
+                .map(|i| q_re[(i, k)] * b_re[(i, k)] + q_im[(i, k)] * b_im[(i, k)])
+                .sum();
+        }
     }
+    energies
+}
+
+/// The physical shape Φ q, scaled so its largest component is 1.
+fn physical_shape(phi: &Mat<f64>, q: &[c64]) -> Vec<c64> {
+    let (re, im) = (
+        phi * Mat::from_fn(q.len(), 1, |i, _| q[i].re),
+        phi * Mat::from_fn(q.len(), 1, |i, _| q[i].im),
+    );
+    normalised(
+        (0..phi.nrows())
+            .map(|i| c64::new(re[(i, 0)], im[(i, 0)]))
+            .collect(),
+    )
+}
+
+fn mode_report(mode: &ComplexMode, energy: [f64; 6], speed_mps: f64, threshold: f64) -> ModeReport {
     let total: f64 = energy.iter().sum::<f64>().max(f64::MIN_POSITIVE);
     let share = energy.map(|e| e / total);
     ModeReport {
