@@ -1,0 +1,496 @@
+//! The FMU's variable table: written once, here, and read by everything else — the
+//! modelDescription.xml and documentation generators ([`crate::description`]), the value
+//! storage and validation of fmi2Get*/fmi2Set* ([`crate::model`]), and the mapping of
+//! parameters onto [`StabilityConfig`], of inputs onto [`OperatingPoint`] and of outputs
+//! from [`StabilityReport`] (the [`Binding`] of each row).
+//!
+//! Value references are the row indices (0, 1, 2, …), unique over all base types, so the
+//! FMI `index` of a variable in `<ModelVariables>` is its value reference + 1. Names are a
+//! contract (DESIGN.md §6): extend the table, do not rename rows.
+
+use std::sync::OnceLock;
+
+use corrugation::stability::{
+    Fidelity, ModeReport, OperatingPoint, StabilityConfig, StabilityReport,
+};
+
+/// Number of unstable-mode output slots `mode[1]` … `mode[K]`.
+pub const K_MODES: usize = 10;
+
+/// Default normal force on the high wheel (N): the wheelset equilibrium of the default
+/// configuration at the paper's Fig. 4 point (`OperatingPoint::paper_fig4()`, normal forces
+/// from equilibrium), rounded to 1 N. A test checks it against the library.
+pub const DEFAULT_NORMAL_FORCE_HIGH_N: f64 = 93_248.0;
+/// Default normal force on the low wheel (N); see [`DEFAULT_NORMAL_FORCE_HIGH_N`].
+pub const DEFAULT_NORMAL_FORCE_LOW_N: f64 = 73_332.0;
+
+/// FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BaseType {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2String.
+    String,
+}
+
+/// FMI causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set before (fixed) or also during (tunable) the simulation.
+    Parameter,
+    /// Set by the environment at every communication point.
+    Input,
+    /// Computed by the FMU.
+    Output,
+}
+
+/// FMI variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Constant after initialisation.
+    Fixed,
+    /// May change at communication points (parameters).
+    Tunable,
+    /// Integer outputs: change at communication points only.
+    Discrete,
+    /// Real inputs and outputs.
+    Continuous,
+}
+
+/// Allowed values of a Real or Integer variable; checked at fmi2Set* and again before each
+/// analysis. NaN and ±∞ are rejected for every Real.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bounds {
+    /// Any finite value (outputs).
+    Finite,
+    /// ≥ 0.
+    NonNegative,
+    /// > 0.
+    Positive,
+    /// In [lo, hi].
+    Closed(f64, f64),
+    /// In (lo, hi].
+    LeftOpen(f64, f64),
+    /// Exactly +1 or −1.
+    Sign,
+}
+
+impl Bounds {
+    /// Checks `value`, the error naming the rule.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!("{value} is not a finite number"));
+        }
+        let (ok, rule) = match *self {
+            Bounds::Finite => (true, String::new()),
+            Bounds::NonNegative => (value >= 0.0, "must be ≥ 0".to_string()),
+            Bounds::Positive => (value > 0.0, "must be > 0".to_string()),
+            Bounds::Closed(lo, hi) => (
+                (lo..=hi).contains(&value),
+                format!("must lie in [{lo}, {hi}]"),
+            ),
+            Bounds::LeftOpen(lo, hi) => (
+                value > lo && value <= hi,
+                format!("must lie in ({lo}, {hi}]"),
+            ),
+            Bounds::Sign => (
+                value == 1.0 || value == -1.0,
+                "must be +1 or -1".to_string(),
+            ),
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("{value} {rule}"))
+        }
+    }
+
+    /// The `min`/`max` attributes of the modelDescription for these bounds.
+    pub fn min_max(&self) -> (Option<f64>, Option<f64>) {
+        match *self {
+            Bounds::Finite => (None, None),
+            Bounds::NonNegative | Bounds::Positive => (Some(0.0), None),
+            Bounds::Closed(lo, hi) | Bounds::LeftOpen(lo, hi) => (Some(lo), Some(hi)),
+            Bounds::Sign => (Some(-1.0), Some(1.0)),
+        }
+    }
+}
+
+/// Which quantity of an unstable mode a `mode[k].*` output carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModeField {
+    /// Frequency (Hz).
+    Frequency,
+    /// Effective damping ratio ξ.
+    DampingRatio,
+    /// Low-rail energy share.
+    LowRailShare,
+    /// High-rail energy share.
+    HighRailShare,
+}
+
+impl ModeField {
+    const ALL: [ModeField; 4] = [
+        ModeField::Frequency,
+        ModeField::DampingRatio,
+        ModeField::LowRailShare,
+        ModeField::HighRailShare,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            ModeField::Frequency => "frequency",
+            ModeField::DampingRatio => "dampingRatio",
+            ModeField::LowRailShare => "lowRailShare",
+            ModeField::HighRailShare => "highRailShare",
+        }
+    }
+
+    fn unit(self) -> Option<&'static str> {
+        match self {
+            ModeField::Frequency => Some("Hz"),
+            _ => None,
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            ModeField::Frequency => "frequency f = |Im λ|/2π",
+            ModeField::DampingRatio => "effective damping ratio ξ = −2 Re λ/|Im λ| (< −1e−6)",
+            ModeField::LowRailShare => "kinetic-energy share of the low rail",
+            ModeField::HighRailShare => "kinetic-energy share of the high rail",
+        }
+    }
+
+    /// The field's value in `mode`.
+    pub fn of(self, mode: &ModeReport) -> f64 {
+        match self {
+            ModeField::Frequency => mode.frequency_hz,
+            ModeField::DampingRatio => mode.damping_ratio,
+            ModeField::LowRailShare => mode.shares.low_rail,
+            ModeField::HighRailShare => mode.shares.high_rail,
+        }
+    }
+}
+
+/// What a variable is connected to in the solver.
+#[derive(Debug, Clone, Copy)]
+pub enum Binding {
+    /// A Real field of the configuration.
+    ConfigReal(fn(&mut StabilityConfig) -> &mut f64),
+    /// The fidelity (Integer 0 beam, 1 solid).
+    Fidelity,
+    /// The configuration file path (String).
+    ConfigFile,
+    /// A Real field of the operating point.
+    Input(fn(&mut OperatingPoint) -> &mut f64),
+    /// A Real output from the report; `uses_speed` when it depends on the speed input.
+    OutputReal {
+        /// The value in a report.
+        get: fn(&StabilityReport) -> f64,
+        /// Whether the value depends on `speed` (only wavelengths do).
+        uses_speed: bool,
+    },
+    /// An Integer output from the report.
+    OutputInteger(fn(&StabilityReport) -> i32),
+    /// Field `field` of the k-th (1-based) unstable mode by increasing frequency; 0 if
+    /// there are fewer than k unstable modes.
+    Mode {
+        /// Slot, 1…K.
+        k: usize,
+        /// Quantity.
+        field: ModeField,
+    },
+}
+
+/// A start value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Start {
+    /// Real start.
+    Real(f64),
+    /// Integer start.
+    Integer(i32),
+    /// String start.
+    String(String),
+}
+
+/// One row of the table.
+#[derive(Debug, Clone)]
+pub struct Variable {
+    /// Value reference (= row index).
+    pub vr: u32,
+    /// Structured name (contract).
+    pub name: String,
+    /// Base type.
+    pub base: BaseType,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// Unit name from the UnitDefinitions, `None` for dimensionless.
+    pub unit: Option<&'static str>,
+    /// Allowed values (Real and Integer).
+    pub bounds: Bounds,
+    /// Start value (parameters and inputs; outputs are `initial="calculated"`).
+    pub start: Option<Start>,
+    /// Where the variable lives in the solver.
+    pub binding: Binding,
+    /// One-line description (modelDescription, HTML and docs/fmu.md).
+    pub description: String,
+}
+
+/// The default configuration of the FMU (the library's, the paper's).
+pub fn default_config() -> StabilityConfig {
+    StabilityConfig::default()
+}
+
+/// The default operating point: the paper's Fig. 4 point with the normal forces
+/// [`DEFAULT_NORMAL_FORCE_HIGH_N`] and [`DEFAULT_NORMAL_FORCE_LOW_N`].
+pub fn default_operating_point() -> OperatingPoint {
+    let mut op = OperatingPoint::paper_fig4();
+    op.high.normal_force_n = Some(DEFAULT_NORMAL_FORCE_HIGH_N);
+    op.low.normal_force_n = Some(DEFAULT_NORMAL_FORCE_LOW_N);
+    op
+}
+
+/// The table, built once per process (immutable afterwards).
+pub fn variables() -> &'static [Variable] {
+    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
+    TABLE.get_or_init(build_table)
+}
+
+/// The row named `name`.
+pub fn variable_by_name(name: &str) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.name == name)
+}
+
+/// The row with value reference `vr`.
+pub fn variable(vr: u32) -> Option<&'static Variable> {
+    variables().get(vr as usize)
+}
+
+/// Lets rows be written as one call each.
+struct TableBuilder {
+    rows: Vec<Variable>,
+    config: StabilityConfig,
+    op: OperatingPoint,
+}
+
+impl TableBuilder {
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        name: &str,
+        base: BaseType,
+        causality: Causality,
+        variability: Variability,
+        unit: Option<&'static str>,
+        bounds: Bounds,
+        binding: Binding,
+        description: &str,
+    ) {
+        let start = match binding {
+            Binding::ConfigReal(field) => Some(Start::Real(*field(&mut self.config))),
+            Binding::Fidelity => Some(Start::Integer(fidelity_code(self.config.fidelity))),
+            Binding::ConfigFile => Some(Start::String(String::new())),
+            Binding::Input(field) => Some(Start::Real(*field(&mut self.op))),
+            Binding::OutputReal { .. } | Binding::OutputInteger(_) | Binding::Mode { .. } => None,
+        };
+        self.rows.push(Variable {
+            vr: self.rows.len() as u32,
+            name: name.to_string(),
+            base,
+            causality,
+            variability,
+            unit,
+            bounds,
+            start,
+            binding,
+            description: description.to_string(),
+        });
+    }
+
+    fn parameter(
+        &mut self,
+        name: &str,
+        unit: Option<&'static str>,
+        bounds: Bounds,
+        field: fn(&mut StabilityConfig) -> &mut f64,
+        description: &str,
+    ) {
+        use Causality::Parameter;
+        self.push(
+            name,
+            BaseType::Real,
+            Parameter,
+            Variability::Fixed,
+            unit,
+            bounds,
+            Binding::ConfigReal(field),
+            description,
+        );
+    }
+
+    fn input(
+        &mut self,
+        name: &str,
+        unit: Option<&'static str>,
+        bounds: Bounds,
+        field: fn(&mut OperatingPoint) -> &mut f64,
+        description: &str,
+    ) {
+        use Causality::Input;
+        self.push(
+            name,
+            BaseType::Real,
+            Input,
+            Variability::Continuous,
+            unit,
+            bounds,
+            Binding::Input(field),
+            description,
+        );
+    }
+
+    fn output(
+        &mut self,
+        name: &str,
+        unit: Option<&'static str>,
+        uses_speed: bool,
+        get: fn(&StabilityReport) -> f64,
+        description: &str,
+    ) {
+        use Causality::Output;
+        self.push(
+            name,
+            BaseType::Real,
+            Output,
+            Variability::Continuous,
+            unit,
+            Bounds::Finite,
+            Binding::OutputReal { get, uses_speed },
+            description,
+        );
+    }
+}
+
+/// The FMU's code of a fidelity (0 beam, 1 solid).
+pub fn fidelity_code(fidelity: Fidelity) -> i32 {
+    match fidelity {
+        Fidelity::Beam => 0,
+        Fidelity::Solid => 1,
+    }
+}
+
+/// The fidelity of an FMU code.
+pub fn fidelity_from_code(code: i32) -> Result<Fidelity, String> {
+    match code {
+        0 => Ok(Fidelity::Beam),
+        1 => Ok(Fidelity::Solid),
+        _ => Err(format!("{code} must be 0 (beam) or 1 (solid)")),
+    }
+}
+
+#[rustfmt::skip]
+fn build_table() -> Vec<Variable> {
+    use Bounds::*;
+    let mut t = TableBuilder { rows: Vec::new(), config: default_config(), op: default_operating_point() };
+    // Parameters. `mu` is tunable (the friction state is cheap to change); the others shape
+    // the finite-element model and are fixed after initialisation.
+    t.push("mu", BaseType::Real, Causality::Parameter, Variability::Tunable, None, NonNegative,
+           Binding::ConfigReal(|c| &mut c.mu), "Friction coefficient μ (tunable: takes effect at the next fmi2DoStep)");
+    t.push("fidelity", BaseType::Integer, Causality::Parameter, Variability::Fixed, None, Closed(0.0, 1.0),
+           Binding::Fidelity, "Model fidelity: 0 beam rails (Timoshenko), 1 solid rails (C3D8I hexahedra)");
+    t.parameter("KRV", Some("N/m"), Positive, |c| &mut c.track.krv_n_per_m, "Fastener vertical stiffness per rail seat");
+    t.parameter("KRL", Some("N/m"), Positive, |c| &mut c.track.krl_n_per_m, "Fastener lateral (and longitudinal) stiffness per rail seat");
+    t.parameter("CRV", Some("N.s/m"), NonNegative, |c| &mut c.track.crv_n_s_per_m, "Fastener vertical damping per rail seat");
+    t.parameter("CRL", Some("N.s/m"), NonNegative, |c| &mut c.track.crl_n_s_per_m, "Fastener lateral (and longitudinal) damping per rail seat");
+    t.parameter("KSV", Some("N/m"), Positive, |c| &mut c.track.ksv_n_per_m, "Sleeper support vertical stiffness per sleeper");
+    t.parameter("KSL", Some("N/m"), Positive, |c| &mut c.track.ksl_n_per_m, "Sleeper support lateral (and longitudinal) stiffness per sleeper");
+    t.parameter("CSV", Some("N.s/m"), NonNegative, |c| &mut c.track.csv_n_s_per_m, "Sleeper support vertical damping per sleeper");
+    t.parameter("CSL", Some("N.s/m"), NonNegative, |c| &mut c.track.csl_n_s_per_m, "Sleeper support lateral damping per sleeper");
+    t.parameter("sleeperSpacing", Some("m"), Positive, |c| &mut c.track.sleeper_spacing_m, "Sleeper spacing");
+    t.parameter("trackLength", Some("m"), Positive, |c| &mut c.track.track_length_m, "Length of each rail; the wheelset sits at its middle");
+    t.parameter("fMin", Some("Hz"), NonNegative, |c| &mut c.solver.f_min_hz, "Lower end of the reporting band");
+    t.parameter("fMax", Some("Hz"), Positive, |c| &mut c.solver.f_max_hz, "Upper end of the reporting band (setting it raises the real-mode extraction limit to at least 1.5 fMax)");
+    t.push("configFile", BaseType::String, Causality::Parameter, Variability::Fixed, None, Finite,
+           Binding::ConfigFile, "Path of a StabilityConfig TOML file (empty: the paper defaults); read at fmi2ExitInitializationMode, parameters set through fmi2Set* override its values; a relative path is looked up in the FMU's resources directory, then in the working directory");
+    // Inputs: the operating point of the leading wheelset.
+    t.input("speed", Some("m/s"), NonNegative, |o| &mut o.speed_mps, "Vehicle speed (enters only the corrugation wavelengths v/f)");
+    t.input("normalForceHigh", Some("N"), Positive, |o| o.high.normal_force_n.get_or_insert(0.0), "Normal force on the high (outer) wheel (default: wheelset equilibrium at the Fig. 4 point)");
+    t.input("normalForceLow", Some("N"), Positive, |o| o.low.normal_force_n.get_or_insert(0.0), "Normal force on the low (inner) wheel (default: wheelset equilibrium at the Fig. 4 point)");
+    t.input("contactAngleHigh", Some("deg"), Closed(0.0, 75.0), |o| &mut o.high.contact_angle_deg, "Contact angle δ of the high wheel (toward its flange side)");
+    t.input("contactAngleLow", Some("deg"), Closed(0.0, 75.0), |o| &mut o.low.contact_angle_deg, "Contact angle δ of the low wheel (toward its flange side)");
+    t.input("tractionAngleHigh", Some("deg"), Closed(0.0, 90.0), |o| &mut o.high.traction_angle_deg, "Traction angle α of the high wheel's saturated creep force (0 lateral, 90 longitudinal)");
+    t.input("tractionAngleLow", Some("deg"), Closed(0.0, 90.0), |o| &mut o.low.traction_angle_deg, "Traction angle α of the low wheel's saturated creep force (0 lateral, 90 longitudinal)");
+    t.input("lateralCreepSignHigh", None, Sign, |o| &mut o.high.lateral_creep_sign, "Lateral creep sign of the high wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
+    t.input("lateralCreepSignLow", None, Sign, |o| &mut o.low.lateral_creep_sign, "Lateral creep sign of the low wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
+    t.input("saturationHigh", None, LeftOpen(0.0, 1.0), |o| &mut o.high.saturation, "Creep saturation |F|/(μN) of the high wheel (1 = saturated)");
+    t.input("saturationLow", None, LeftOpen(0.0, 1.0), |o| &mut o.low.saturation, "Creep saturation |F|/(μN) of the low wheel (1 = saturated)");
+    t.input("longitudinalCreepSignHigh", None, Sign, |o| &mut o.high.longitudinal_creep_sign, "Longitudinal creep sign of the high wheel (+1 along the direction of travel); matters only for α > 0");
+    t.input("longitudinalCreepSignLow", None, Sign, |o| &mut o.low.longitudinal_creep_sign, "Longitudinal creep sign of the low wheel (+1 along the direction of travel); matters only for α > 0");
+    // Outputs.
+    t.push("nUnstable", BaseType::Integer, Causality::Output, Variability::Discrete, None, Finite,
+           Binding::OutputInteger(|r| r.n_unstable as i32), "Number of unstable modes (ξ < −1e−6) in [fMin, fMax]");
+    t.push("nModes", BaseType::Integer, Causality::Output, Variability::Discrete, None, Finite,
+           Binding::OutputInteger(|r| r.modes.len() as i32), "Number of complex modes in [fMin, fMax]");
+    t.output("minDampingRatio", None, false, |r| r.min_damping_ratio, "Least effective damping ratio ξ in [fMin, fMax] (0 if the band holds no mode)");
+    t.output("frequencyAtMin", Some("Hz"), false, |r| r.frequency_at_min_hz, "Frequency of the least-damped mode");
+    t.output("wavelengthAtMin", Some("m"), true, |r| r.wavelength_at_min_m, "Corrugation wavelength speed/frequency of the least-damped mode");
+    t.output("lowRailShareAtMin", None, false, |r| r.low_rail_share_at_min, "Low-rail kinetic-energy share of the least-damped mode");
+    t.output("highRailShareAtMin", None, false, |r| r.high_rail_share_at_min, "High-rail kinetic-energy share of the least-damped mode");
+    for k in 1..=K_MODES {
+        for field in ModeField::ALL {
+            let description = format!(
+                "Unstable mode {k} (by increasing frequency): {}; 0 when fewer than {k} modes are unstable",
+                field.describe()
+            );
+            t.push(&format!("mode[{k}].{}", field.name()), BaseType::Real, Causality::Output,
+                   Variability::Continuous, field.unit(), Finite, Binding::Mode { k, field }, &description);
+        }
+    }
+    t.rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_are_row_indices_and_names_unique() {
+        let vars = variables();
+        for (i, v) in vars.iter().enumerate() {
+            assert_eq!(v.vr as usize, i);
+            assert_eq!(
+                variable_by_name(&v.name).map(|w| w.vr),
+                Some(v.vr),
+                "{}",
+                v.name
+            );
+        }
+    }
+
+    #[test]
+    fn starts_satisfy_bounds() {
+        for v in variables() {
+            match &v.start {
+                Some(Start::Real(x)) => v.bounds.check(*x).unwrap(),
+                Some(Start::Integer(x)) => v.bounds.check(*x as f64).unwrap(),
+                Some(Start::String(_)) => {}
+                None => assert_eq!(v.causality, Causality::Output, "{}", v.name),
+            }
+        }
+    }
+
+    #[test]
+    fn bounds_reject_nan_and_out_of_range() {
+        assert!(Bounds::Finite.check(f64::NAN).is_err());
+        assert!(Bounds::Positive.check(0.0).is_err());
+        assert!(Bounds::LeftOpen(0.0, 1.0).check(0.0).is_err());
+        assert!(Bounds::LeftOpen(0.0, 1.0).check(1.0).is_ok());
+        assert!(Bounds::Sign.check(0.5).is_err());
+        assert!(Bounds::Closed(0.0, 75.0).check(75.5).is_err());
+    }
+}
