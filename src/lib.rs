@@ -7,7 +7,9 @@
 pub mod cli;
 pub mod eigen;
 pub mod fe;
+pub mod fmi;
 pub mod mesh;
 pub mod stability;
+pub mod sweep;
 pub mod track;
 pub mod wheelset;

@@ -25,6 +25,12 @@ enum Command {
     Curve(cli::curve::CurveArgs),
     /// Complex eigenvalue stability of the wheelset and track at one operating point.
     Stability(cli::stability::StabilityArgs),
+    /// What-if sweep over curve, operating-point, track and solver parameters, to a resumable CSV.
+    #[command(long_about = cli::sweep::LONG_ABOUT)]
+    Sweep(cli::sweep::SweepArgs),
+    /// Build the FMI 2.0 co-simulation FMU target/fmu/WheelsetTrackStability.fmu.
+    #[command(long_about = cli::fmu::LONG_ABOUT)]
+    Fmu(cli::fmu::FmuArgs),
 }
 
 fn main() {
@@ -44,6 +50,8 @@ fn main() {
         Command::Geometry(args) => cli::geometry::run(args),
         Command::Curve(args) => cli::curve::run(args),
         Command::Stability(args) => cli::stability::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
+        Command::Fmu(args) => cli::fmu::run(args),
     };
     if let Err(error) = result {
         eprintln!("error: {error}");

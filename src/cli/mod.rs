@@ -2,8 +2,10 @@
 //! library. Every command has `--help` and `--json`; bad input exits with status 2 and one line.
 
 pub mod curve;
+pub mod fmu;
 pub mod geometry;
 pub mod stability;
+pub mod sweep;
 
 use std::path::Path;
 

@@ -8,6 +8,7 @@
 pub mod analysis;
 pub mod config;
 pub mod contact;
+pub mod curving_point;
 pub mod model;
 pub mod operating_point;
 pub mod plot;
@@ -16,4 +17,5 @@ pub mod vtk;
 
 pub use analysis::{analyse, ModeReport, PreparedAnalysis, Shares, StabilityReport};
 pub use config::{Fidelity, StabilityConfig};
+pub use curving_point::{curve_operating_point, operating_point_from_report};
 pub use operating_point::{OperatingPoint, WheelInput};

@@ -1,0 +1,265 @@
+//! `WheelsetTrackStability.fmu` in fmpy, a third-party FMI host (Python):
+//!
+//! (a) `fmpy.validation.validate_fmu` finds no problem;
+//! (b) `fmpy.simulate_fmu` with an input table ramping `tractionAngleHigh` and
+//!     `tractionAngleLow` from 0 to 90 deg records `nUnstable` and `minDampingRatio` equal
+//!     to the library's analysis (`PreparedAnalysis`) at the same inputs.
+//!
+//! fmpy comes from a virtual environment at `<target>/fmpy-venv` (`.ci/run` creates it; this
+//! test creates it if it is missing, with `python3 -m venv` and `pip install fmpy`, and fails
+//! with the reason if it cannot). The FMU is packaged from the corrugation-fmu cdylib cargo
+//! built with this test (`target/release/deps/libcorrugation_fmu.so` under `cargo test`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use corrugation::fmi::archive::TempDir;
+use corrugation::fmi::package::{package, CDYLIB_FILE_NAME};
+use corrugation::fmi::ModelDescription;
+use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
+
+const SMALL_CONFIG: &str = "\
+[track]
+track_length_m = 2.4
+[rail_mesh]
+fine_length_m = 0.05
+coarse_length_m = 0.15
+[wheelset]
+n_theta = 16
+element_size_m = 0.04
+axle_element_length_m = 0.1
+[solver]
+f_max_hz = 1000.0
+f_extract_hz = 1500.0
+";
+
+/// Normal forces set as start values (N).
+const NORMAL_FORCES: [(&str, f64); 2] =
+    [("normalForceHigh", 86_000.0), ("normalForceLow", 70_000.0)];
+
+/// target/<profile>/deps, where this test executable and the cdylib are.
+fn deps_dir() -> PathBuf {
+    std::env::current_exe()
+        .expect("current_exe")
+        .parent()
+        .expect("the test executable has a directory")
+        .to_path_buf()
+}
+
+fn cdylib() -> PathBuf {
+    let deps = deps_dir();
+    let candidates = [
+        deps.join(CDYLIB_FILE_NAME),
+        deps.parent()
+            .map(|p| p.join(CDYLIB_FILE_NAME))
+            .unwrap_or_default(),
+    ];
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .unwrap_or_else(|| panic!("the corrugation-fmu cdylib is in none of {candidates:?}"))
+}
+
+fn run(command: &mut Command) -> Result<String, String> {
+    let shown = format!("{command:?}");
+    let output = command
+        .output()
+        .map_err(|e| format!("cannot run {shown}: {e}"))?;
+    if output.status.success() {
+        Ok(String::from_utf8_lossy(&output.stdout).into_owned())
+    } else {
+        Err(format!(
+            "{shown} failed ({}):\n{}\n{}",
+            output.status,
+            String::from_utf8_lossy(&output.stdout),
+            String::from_utf8_lossy(&output.stderr)
+        ))
+    }
+}
+
+/// The venv's python with fmpy importable, creating the venv if needed.
+fn fmpy_python() -> PathBuf {
+    // target/ = the parent of target/<profile>/.
+    let target = deps_dir()
+        .ancestors()
+        .nth(2)
+        .expect("target/<profile>/deps")
+        .to_path_buf();
+    let venv = target.join("fmpy-venv");
+    let python = venv.join("bin/python");
+    let has_fmpy = |python: &Path| {
+        python.is_file() && run(Command::new(python).args(["-c", "import fmpy"])).is_ok()
+    };
+    if has_fmpy(&python) {
+        return python;
+    }
+    eprintln!(
+        "creating {} with fmpy (python3 -m venv; pip install fmpy)",
+        venv.display()
+    );
+    let created = run(Command::new("python3").arg("-m").arg("venv").arg(&venv)).and_then(|_| {
+        run(Command::new(venv.join("bin/pip")).args([
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "fmpy",
+        ]))
+    });
+    if let Err(reason) = created {
+        panic!(
+            "the fmpy test needs a Python venv with fmpy at {}: {reason}",
+            venv.display()
+        );
+    }
+    assert!(
+        has_fmpy(&python),
+        "fmpy is not importable from {} after installing it",
+        python.display()
+    );
+    python
+}
+
+const SCRIPT: &str = r#"
+import sys
+import numpy as np
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+
+fmu, config, out = sys.argv[1], sys.argv[2], sys.argv[3]
+problems = validate_fmu(fmu)
+print("validate_fmu:", problems)
+# Ramp both traction angles 0 -> 90 deg over t = 0..2; fmpy sets the inputs at t and steps
+# to t + 1, so the samples at t = 1, 2, 3 hold the analyses of the inputs at t = 0, 1, 2.
+signals = np.array(
+    [(0.0, 0.0, 0.0), (2.0, 90.0, 90.0)],
+    dtype=[("time", np.float64), ("tractionAngleHigh", np.float64), ("tractionAngleLow", np.float64)],
+)
+start_values = {"configFile": config, "trackLength": 2.4}
+start_values.update({NORMAL_FORCES})
+result = simulate_fmu(
+    fmu,
+    start_time=0.0,
+    stop_time=3.0,
+    output_interval=1.0,
+    start_values=start_values,
+    input=signals,
+    output=["tractionAngleHigh", "tractionAngleLow", "nUnstable", "minDampingRatio"],
+)
+with open(out, "w") as f:
+    for p in problems:
+        f.write("problem " + " ".join(str(p).split()) + "\n")
+    for row in result:
+        f.write("row %r %r %r %d %r\n" % (
+            float(row["time"]), float(row["tractionAngleHigh"]), float(row["tractionAngleLow"]),
+            int(row["nUnstable"]), float(row["minDampingRatio"])))
+"#;
+
+/// One recorded row: time, α high, α low, nUnstable, minDampingRatio.
+type Row = (f64, f64, f64, i64, f64);
+
+#[test]
+fn fmpy_validates_and_simulates_the_fmu_like_the_library() {
+    let python = fmpy_python();
+    let dir = TempDir::new("corrugation-fmpy-test").unwrap();
+    let fmu = dir.path().join("WheelsetTrackStability.fmu");
+    package(&cdylib(), &fmu).unwrap_or_else(|e| panic!("packaging: {e}"));
+    let config_path = dir.path().join("small.toml");
+    std::fs::write(&config_path, SMALL_CONFIG).unwrap();
+    let forces: Vec<String> = NORMAL_FORCES
+        .iter()
+        .map(|(n, v)| format!("\"{n}\": {v:?}"))
+        .collect();
+    let script = dir.path().join("simulate.py");
+    std::fs::write(
+        &script,
+        SCRIPT.replace("{NORMAL_FORCES}", &format!("{{{}}}", forces.join(", "))),
+    )
+    .unwrap();
+    let out = dir.path().join("result.txt");
+
+    let stdout = run(Command::new(&python)
+        .arg(&script)
+        .arg(&fmu)
+        .arg(&config_path)
+        .arg(&out))
+    .unwrap_or_else(|e| panic!("{e}"));
+    print!("{stdout}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let problems: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("problem "))
+        .collect();
+    println!("fmpy.validation.validate_fmu problems: {problems:?}");
+    assert!(problems.is_empty(), "fmpy finds problems: {problems:#?}");
+    let rows: Vec<Row> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("row "))
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let num = |i: usize| {
+                f[i].parse::<f64>()
+                    .unwrap_or_else(|_| panic!("bad row {l}"))
+            };
+            (num(0), num(1), num(2), f[3].parse().unwrap(), num(4))
+        })
+        .collect();
+    assert_eq!(rows.len(), 4, "samples at t = 0, 1, 2, 3: {rows:?}");
+    let angles: Vec<f64> = rows.iter().map(|r| r.1).collect();
+    assert_eq!(
+        angles,
+        [0.0, 0.0, 45.0, 90.0],
+        "the analysed traction angles"
+    );
+
+    // The library at the same inputs.
+    let md = ModelDescription::parse(&{
+        let entries = corrugation::fmi::archive::read_entries(&fmu).unwrap();
+        String::from_utf8(
+            entries
+                .into_iter()
+                .find(|(n, _)| n == "modelDescription.xml")
+                .unwrap()
+                .1,
+        )
+        .unwrap()
+    })
+    .unwrap();
+    let start = |name: &str| -> f64 {
+        NORMAL_FORCES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+            .or_else(|| md.variable(name)?.start.as_ref()?.as_f64())
+            .unwrap_or_else(|| panic!("no start value for {name}"))
+    };
+    let wheel = |side: &str, alpha: f64| WheelInput {
+        contact_angle_deg: start(&format!("contactAngle{side}")),
+        traction_angle_deg: alpha,
+        lateral_creep_sign: start(&format!("lateralCreepSign{side}")),
+        longitudinal_creep_sign: start(&format!("longitudinalCreepSign{side}")),
+        saturation: start(&format!("saturation{side}")),
+        normal_force_n: Some(start(&format!("normalForce{side}"))),
+    };
+    let mut config = StabilityConfig::from_toml_str(SMALL_CONFIG).unwrap();
+    config.track.track_length_m = 2.4;
+    let op = |high: f64, low: f64| OperatingPoint {
+        high: wheel("High", high),
+        low: wheel("Low", low),
+        speed_mps: start("speed"),
+    };
+    let prepared = PreparedAnalysis::new(&config, &op(0.0, 0.0), &mut |_| {}).unwrap();
+    for &(t, high, low, n_unstable, xi) in &rows {
+        let report = prepared.analyse(config.mu, &op(high, low)).unwrap();
+        println!(
+            "t = {t}: α {high}/{low} deg: fmpy nUnstable {n_unstable} ξmin {xi:.8}; library {} {:.8}",
+            report.n_unstable, report.min_damping_ratio
+        );
+        assert_eq!(n_unstable as usize, report.n_unstable, "t = {t}");
+        assert!(
+            (xi - report.min_damping_ratio).abs() <= 1e-9 + 1e-6 * xi.abs(),
+            "t = {t}: fmpy {xi}, library {}",
+            report.min_damping_ratio
+        );
+    }
+}

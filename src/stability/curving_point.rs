@@ -1,0 +1,150 @@
+//! From the quasi-static curving solution of the vehicle (`corrugation-vehicle`) to the
+//! operating point of the stability model: the **leading** wheelset (wheelset 1, the one the
+//! paper analyses) and its two contacts.
+//!
+//! Per wheel (DESIGN.md §3):
+//!
+//! * contact angle δ and normal force N: those of the wheel's principal contact point, the one
+//!   with the largest normal force. In two-point (flange) contact the second, smaller point is
+//!   dropped: the stability model has one contact per wheel (at R 300 m the high wheel of the
+//!   leading wheelset carries 97 kN at δ 43.8° on the flange root and 17 kN at 5.6° on the
+//!   tread; the model takes the first).
+//! * traction angle α = atan2(|F_x|, |F_y|) in degrees, from the creep force (F_x, F_y) on the
+//!   wheel in the contact tangent plane: 0° lateral, 90° longitudinal.
+//! * lateral creep sign: the sign of F_y, +1 when the creep force on the wheel points toward
+//!   the high rail (+y); longitudinal creep sign: the sign of F_x, +1 along the direction of
+//!   travel (+x). Both follow from the contact kinematics solved by the curving module (the
+//!   creepages of a wheelset running with an angle of attack), not from a convention.
+//! * saturation |F|/(μN) as the curving solver reports it, clamped into [0, 1] (the solver's
+//!   saturated law can return 1 + 1 ulp).
+//! * speed: the curve's.
+
+use corrugation_vehicle::report::{ContactReport, CurveReport};
+use corrugation_vehicle::vehicle::{Curve, Vehicle};
+use corrugation_vehicle::{curving_solver, FLANGE_ANGLE};
+
+use super::operating_point::{OperatingPoint, WheelInput};
+
+/// One wheel's stability input from its curving contact report (`side` names the wheel in
+/// errors).
+pub fn wheel_input(contact: &ContactReport, side: &str) -> Result<WheelInput, String> {
+    let n = contact.normal_force_n;
+    if !(n.is_finite() && n > 0.0) {
+        return Err(format!(
+            "the {side} wheel of the leading wheelset has no contact (normal force {n} N)"
+        ));
+    }
+    let [fx, fy] = contact.creep_force_n;
+    if !(fx.is_finite() && fy.is_finite() && contact.contact_angle_deg.is_finite()) {
+        return Err(format!(
+            "the {side} wheel's curving contact is not finite (δ {}°, F {fx} / {fy} N)",
+            contact.contact_angle_deg
+        ));
+    }
+    let traction_angle_deg = if fx == 0.0 && fy == 0.0 {
+        0.0
+    } else {
+        fx.abs().atan2(fy.abs()).to_degrees()
+    };
+    let sign = |v: f64| if v >= 0.0 { 1.0 } else { -1.0 };
+    let saturation = if contact.saturation.is_finite() {
+        contact.saturation.clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    Ok(WheelInput {
+        contact_angle_deg: contact.contact_angle_deg,
+        traction_angle_deg,
+        lateral_creep_sign: sign(fy),
+        longitudinal_creep_sign: sign(fx),
+        saturation,
+        normal_force_n: Some(n),
+    })
+}
+
+/// The leading wheelset's operating point in a curving report.
+pub fn operating_point_from_report(report: &CurveReport) -> Result<OperatingPoint, String> {
+    let leading = report
+        .wheelsets
+        .first()
+        .ok_or("the curving report has no wheelsets")?;
+    Ok(OperatingPoint {
+        high: wheel_input(&leading.contacts.high, "high")?,
+        low: wheel_input(&leading.contacts.low, "low")?,
+        speed_mps: report.speed_kmh / 3.6,
+    })
+}
+
+/// Solves the curving of `vehicle` on `curve` and returns the leading wheelset's operating
+/// point with the curving report it came from.
+pub fn curve_operating_point(
+    vehicle: &Vehicle,
+    curve: &Curve,
+) -> Result<(OperatingPoint, CurveReport), String> {
+    let solver = curving_solver(vehicle, curve).map_err(|e| format!("curving: {e}"))?;
+    operating_point_on(&solver, curve)
+}
+
+/// As [`curve_operating_point`] with a prepared curving solver (built for the curve's gauge),
+/// for many curves.
+pub fn operating_point_on(
+    solver: &corrugation_vehicle::curving::CurvingSolver,
+    curve: &Curve,
+) -> Result<(OperatingPoint, CurveReport), String> {
+    let solution = solver.solve(curve).map_err(|e| format!("curving: {e}"))?;
+    let report = CurveReport::new(&solution, FLANGE_ANGLE);
+    Ok((operating_point_from_report(&report)?, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_curve_gives_the_leading_wheelsets_contacts() {
+        let (op, report) = curve_operating_point(&Vehicle::default(), &Curve::paper()).unwrap();
+        let (h, l) = (op.high, op.low);
+        assert!((h.contact_angle_deg - 43.8).abs() < 0.1, "{h:?}");
+        assert!((l.contact_angle_deg - 1.61).abs() < 0.02, "{l:?}");
+        assert!((h.normal_force_n.unwrap() - 97.0e3).abs() < 0.2e3, "{h:?}");
+        assert!((l.normal_force_n.unwrap() - 67.9e3).abs() < 0.2e3, "{l:?}");
+        assert_eq!((h.lateral_creep_sign, l.lateral_creep_sign), (1.0, 1.0));
+        // The report's own signs and traction angles agree with the mapping.
+        let c = &report.wheelsets[0].contacts;
+        for (w, r) in [(h, &c.high), (l, &c.low)] {
+            assert_eq!(w.lateral_creep_sign, r.lateral_creep_sign as f64);
+            assert_eq!(w.longitudinal_creep_sign, r.longitudinal_creep_sign as f64);
+            assert!((w.traction_angle_deg - r.traction_angle_deg).abs() < 1e-9);
+            assert!(w.saturation > 0.0 && w.saturation <= 1.0);
+        }
+        assert!((op.speed_mps - 70.0 / 3.6).abs() < 1e-12);
+        op.validate().unwrap();
+    }
+
+    #[test]
+    fn signs_and_traction_angle_follow_the_creep_force() {
+        let (_, report) = curve_operating_point(&Vehicle::default(), &Curve::paper()).unwrap();
+        let mut contact = report.wheelsets[0].contacts.low.clone();
+        contact.creep_force_n = [-3.0, -3.0];
+        contact.saturation = 1.0 + 1e-15;
+        let w = wheel_input(&contact, "low").unwrap();
+        assert_eq!(
+            (w.lateral_creep_sign, w.longitudinal_creep_sign),
+            (-1.0, -1.0)
+        );
+        assert!((w.traction_angle_deg - 45.0).abs() < 1e-12);
+        assert_eq!(w.saturation, 1.0);
+        contact.creep_force_n = [0.0, 5.0];
+        assert_eq!(
+            wheel_input(&contact, "low").unwrap().traction_angle_deg,
+            0.0
+        );
+        contact.creep_force_n = [5.0, 0.0];
+        assert_eq!(
+            wheel_input(&contact, "low").unwrap().traction_angle_deg,
+            90.0
+        );
+        contact.normal_force_n = 0.0;
+        assert!(wheel_input(&contact, "low").is_err());
+    }
+}

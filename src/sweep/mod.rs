@@ -1,0 +1,717 @@
+//! What-if sweeps: the Cartesian product of parameter values (curve, operating point, track,
+//! solver), each point analysed for stability, one CSV row per point ([`output`]).
+//!
+//! * Points: the product of the parameters' values in the order given, the first parameter
+//!   varying slowest (as nested loops). Each point starts from a base — the leading
+//!   wheelset's operating point from the curving solver when `from_curve` (the curve built
+//!   from `radius-m`, `speed-kmh`, `cant-mm`, `curve-mu`, defaults the paper's curve R 300 m,
+//!   70 km/h, 100 mm), else the `stability` command's default point (the paper's Fig. 4) —
+//!   and the explicit operating-point parameters then override single fields of it
+//!   (`traction-angle-deg` sets both wheels, `traction-angle-high-deg` and `-low-deg` override
+//!   it per wheel).
+//! * Shared models: points that differ only in the friction state (μ, traction angles, creep
+//!   signs, saturation, speed) share one [`PreparedAnalysis`]; each such group is prepared once
+//!   and each point costs one small dense complex eigenproblem. Normal forces that are neither
+//!   given nor from curving come from the wheelset's equilibrium, which involves the friction
+//!   state: a group takes them from the equilibrium of its first point in sweep order (the
+//!   first value of every friction parameter), as the paper holds the loads of its Fig. 4 point
+//!   through the Fig. 10 traction-angle study. `equilibrium_per_point` makes every friction
+//!   state its own model instead.
+//! * Parallel over groups and over the points of a group (rayon; faer's parallel kernels run
+//!   in the same pool, so `jobs` threads in all).
+
+pub mod output;
+pub mod spec;
+
+use std::collections::HashMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use corrugation_vehicle::vehicle::{Curve, Vehicle};
+use rayon::prelude::*;
+
+use crate::stability::curving_point::curve_operating_point;
+use crate::stability::{
+    OperatingPoint, PreparedAnalysis, Shares, StabilityConfig, StabilityReport,
+};
+use crate::wheelset::Side;
+
+pub use output::{run_to_csv, CsvSummary};
+pub use spec::{parse_spec, parse_specs, Param, ParamSpec, Role, PARAMETERS};
+
+/// Largest number of points of one sweep.
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// The result columns, after the input columns.
+pub const RESULT_COLUMNS: [&str; 8] = [
+    "n_unstable",
+    "min_damping_ratio",
+    "frequency_at_min_hz",
+    "wavelength_at_min_m",
+    "wheelset_share_at_min",
+    "high_rail_share_at_min",
+    "low_rail_share_at_min",
+    "sleepers_share_at_min",
+];
+
+/// The operating point as analysed (normal forces resolved), after the results.
+pub const OPERATING_POINT_COLUMNS: [&str; 12] = [
+    "op_contact_angle_high_deg",
+    "op_contact_angle_low_deg",
+    "op_normal_force_high_n",
+    "op_normal_force_low_n",
+    "op_traction_angle_high_deg",
+    "op_traction_angle_low_deg",
+    "op_lateral_creep_sign_high",
+    "op_lateral_creep_sign_low",
+    "op_longitudinal_creep_sign_high",
+    "op_longitudinal_creep_sign_low",
+    "op_saturation_high",
+    "op_saturation_low",
+];
+
+/// The leading wheelset's curving state, with `from_curve` only.
+pub const CURVING_COLUMNS: [&str; 2] = [
+    "curve_lateral_displacement_mm",
+    "curve_angle_of_attack_mrad",
+];
+
+/// The last column: empty, or why the point has no result.
+pub const ERROR_COLUMN: &str = "error";
+
+/// A sweep: parameters, base configuration and where the operating point comes from.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The parameters and their values, in the order given.
+    pub params: Vec<ParamSpec>,
+    /// The base stability configuration.
+    pub config: StabilityConfig,
+    /// Take the operating point from the vehicle's curving solution.
+    pub from_curve: bool,
+    /// The vehicle (with `from_curve`).
+    pub vehicle: Vehicle,
+    /// The base curve (with `from_curve`).
+    pub base_curve: Curve,
+    /// The base operating point (without `from_curve`).
+    pub base_op: OperatingPoint,
+    /// Resolve the equilibrium normal forces at every friction state (no shared models when
+    /// the normal forces come from the equilibrium).
+    pub equilibrium_per_point: bool,
+}
+
+/// The stability summary of one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointSummary {
+    /// Unstable modes in the band.
+    pub n_unstable: usize,
+    /// Least ξ in the band.
+    pub min_damping_ratio: f64,
+    /// Its frequency (Hz).
+    pub frequency_at_min_hz: f64,
+    /// v / f at it (m).
+    pub wavelength_at_min_m: f64,
+    /// The energy shares of the least-damped mode.
+    pub shares_at_min: Shares,
+}
+
+impl PointSummary {
+    /// From a report.
+    pub fn of(report: &StabilityReport) -> PointSummary {
+        let least = report
+            .modes
+            .iter()
+            .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
+        PointSummary {
+            n_unstable: report.n_unstable,
+            min_damping_ratio: report.min_damping_ratio,
+            frequency_at_min_hz: report.frequency_at_min_hz,
+            wavelength_at_min_m: report.wavelength_at_min_m,
+            shares_at_min: least.map_or(
+                Shares {
+                    wheelset: 0.0,
+                    high_rail: 0.0,
+                    low_rail: 0.0,
+                    sleepers: 0.0,
+                },
+                |m| m.shares,
+            ),
+        }
+    }
+}
+
+/// The outcome of one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointOutcome {
+    /// Index in the product (sweep order).
+    pub index: usize,
+    /// The parameter values, in the order of [`Sweep::params`].
+    pub values: Vec<f64>,
+    /// The stability summary, unless the point failed.
+    pub summary: Option<PointSummary>,
+    /// The operating point as analysed (normal forces resolved), when it was resolved.
+    pub op: Option<OperatingPoint>,
+    /// Leading wheelset's lateral displacement (mm) and angle of attack (mrad) from curving.
+    pub curving: Option<[f64; 2]>,
+    /// Why the point has no result.
+    pub error: Option<String>,
+}
+
+/// Formats a number for the CSV: Rust's shortest round-trip representation, in exponent form
+/// outside 1e−4 ≤ |v| < 1e15 (same value, same text).
+pub fn fmt_value(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e15).contains(&a) || !a.is_finite() {
+        format!("{}", v + 0.0)
+    } else {
+        format!("{v:e}")
+    }
+}
+
+impl PointOutcome {
+    /// The CSV fields after the inputs: results, operating point, curving (with
+    /// `from_curve`), error.
+    pub fn fields(&self, from_curve: bool) -> Vec<String> {
+        let mut out = Vec::with_capacity(24);
+        match &self.summary {
+            Some(s) => {
+                out.push(s.n_unstable.to_string());
+                for v in [
+                    s.min_damping_ratio,
+                    s.frequency_at_min_hz,
+                    s.wavelength_at_min_m,
+                    s.shares_at_min.wheelset,
+                    s.shares_at_min.high_rail,
+                    s.shares_at_min.low_rail,
+                    s.shares_at_min.sleepers,
+                ] {
+                    out.push(fmt_value(v));
+                }
+            }
+            None => out.extend((0..RESULT_COLUMNS.len()).map(|_| String::new())),
+        }
+        match &self.op {
+            Some(op) => {
+                let (h, l) = (op.high, op.low);
+                let n = |n: Option<f64>| n.map(fmt_value).unwrap_or_default();
+                out.extend([
+                    fmt_value(h.contact_angle_deg),
+                    fmt_value(l.contact_angle_deg),
+                    n(h.normal_force_n),
+                    n(l.normal_force_n),
+                    fmt_value(h.traction_angle_deg),
+                    fmt_value(l.traction_angle_deg),
+                    fmt_value(h.lateral_creep_sign),
+                    fmt_value(l.lateral_creep_sign),
+                    fmt_value(h.longitudinal_creep_sign),
+                    fmt_value(l.longitudinal_creep_sign),
+                    fmt_value(h.saturation),
+                    fmt_value(l.saturation),
+                ]);
+            }
+            None => out.extend((0..OPERATING_POINT_COLUMNS.len()).map(|_| String::new())),
+        }
+        if from_curve {
+            match self.curving {
+                Some(c) => out.extend(c.map(fmt_value)),
+                None => out.extend([String::new(), String::new()]),
+            }
+        }
+        out.push(
+            self.error
+                .as_deref()
+                .unwrap_or("")
+                .replace(['\n', '\r'], " "),
+        );
+        out
+    }
+}
+
+/// One point, resolved: its operating point (or why it has none) and curving state.
+#[derive(Debug, Clone)]
+struct Resolved {
+    op: Result<OperatingPoint, String>,
+    curving: Option<[f64; 2]>,
+}
+
+/// Points that share one prepared model; the first sets the equilibrium normal forces.
+#[derive(Debug, Clone)]
+struct Group {
+    members: Vec<usize>,
+}
+
+/// A sweep with every point resolved and grouped by model.
+#[derive(Debug)]
+pub struct Plan<'a> {
+    sweep: &'a Sweep,
+    points: Vec<Resolved>,
+    groups: Vec<Group>,
+}
+
+/// What an execution did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ExecutionStats {
+    /// Points analysed (or failed) in this execution.
+    pub computed: usize,
+    /// Of these, points without a result.
+    pub failed: usize,
+    /// Models prepared.
+    pub model_builds: usize,
+}
+
+impl Sweep {
+    /// A sweep over `params` from `config`, with the default vehicle, the paper's curve and the
+    /// Fig. 4 operating point as bases; [`Sweep::validate`] before use.
+    pub fn new(params: Vec<ParamSpec>, config: StabilityConfig, from_curve: bool) -> Sweep {
+        Sweep {
+            params,
+            config,
+            from_curve,
+            vehicle: Vehicle::default(),
+            base_curve: Curve::paper(),
+            base_op: OperatingPoint::paper_fig4(),
+            equilibrium_per_point: false,
+        }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        spec::product_len(&self.params)
+    }
+
+    /// Whether the sweep has no points (never: an empty product is one point).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The values of point `index`.
+    pub fn point_values(&self, index: usize) -> Vec<f64> {
+        spec::product_point(&self.params, index)
+    }
+
+    /// The input columns.
+    pub fn input_columns(&self) -> Vec<String> {
+        self.params
+            .iter()
+            .map(|s| s.param.info().column.to_string())
+            .collect()
+    }
+
+    /// The full CSV header.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = self.input_columns();
+        h.extend(RESULT_COLUMNS.iter().map(|s| s.to_string()));
+        h.extend(OPERATING_POINT_COLUMNS.iter().map(|s| s.to_string()));
+        if self.from_curve {
+            h.extend(CURVING_COLUMNS.iter().map(|s| s.to_string()));
+        }
+        h.push(ERROR_COLUMN.to_string());
+        h
+    }
+
+    /// Everything that defines the rows, as JSON: two runs with the same fingerprint write the
+    /// same rows.
+    pub fn fingerprint(&self) -> String {
+        let params: Vec<serde_json::Value> = self
+            .params
+            .iter()
+            .map(|s| serde_json::json!({"name": s.param.name(), "values": s.values}))
+            .collect();
+        let mut value = serde_json::json!({
+            "format": 1,
+            "parameters": params,
+            "from_curve": self.from_curve,
+            "equilibrium_per_point": self.equilibrium_per_point,
+            "config": self.config,
+        });
+        if self.from_curve {
+            value["vehicle"] = serde_json::to_value(&self.vehicle).unwrap_or_default();
+            value["base_curve"] = serde_json::to_value(self.base_curve).unwrap_or_default();
+        } else {
+            value["base_operating_point"] = serde_json::to_value(self.base_op).unwrap_or_default();
+        }
+        serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
+    }
+
+    /// Checks the sweep as a whole and every point's inputs (bad input, before any solve):
+    /// curve parameters need `from_curve`, each point's configuration and curve or operating
+    /// point must be valid.
+    pub fn validate(&self) -> Result<(), String> {
+        for s in &self.params {
+            if matches!(s.param.info().role, Role::Curve) && !self.from_curve {
+                return Err(format!(
+                    "{} is a curve parameter: add --from-curve to take the operating point from the curving solver",
+                    s.param.name()
+                ));
+            }
+            if s.values.is_empty() {
+                return Err(format!("{} has no values", s.param.name()));
+            }
+            for &v in &s.values {
+                s.param.check(v)?;
+            }
+        }
+        let n = self
+            .params
+            .iter()
+            .try_fold(1usize, |n, s| n.checked_mul(s.values.len()))
+            .filter(|&n| n <= MAX_POINTS)
+            .ok_or_else(|| format!("the sweep has more than {MAX_POINTS} points"))?;
+        self.config.validate()?;
+        self.vehicle.validate().map_err(|e| e.to_string())?;
+        for index in 0..n {
+            let values = self.point_values(index);
+            let at = || self.describe(&values);
+            self.config_for(&values)
+                .validate()
+                .map_err(|e| format!("at {}: {e}", at()))?;
+            if self.from_curve {
+                let (curve, _) = self.curve_for(&values);
+                curve.validate().map_err(|e| format!("at {}: {e}", at()))?;
+            } else {
+                let op = self.overridden(self.base_op, &values);
+                op.validate().map_err(|e| format!("at {}: {e}", at()))?;
+                for (side, w) in [(Side::High, op.high), (Side::Low, op.low)] {
+                    w.with_normal_force(w.normal_force_n.unwrap_or(1.0))
+                        .validate(side)
+                        .map_err(|e| format!("at {}: {e}", at()))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `name=value, …` of a point.
+    pub fn describe(&self, values: &[f64]) -> String {
+        self.params
+            .iter()
+            .zip(values)
+            .map(|(s, v)| format!("{}={v}", s.param.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The configuration of a point.
+    pub fn config_for(&self, values: &[f64]) -> StabilityConfig {
+        let mut c = self.config.clone();
+        for (s, &v) in self.params.iter().zip(values) {
+            let t = &mut c.track;
+            match s.param {
+                Param::Mu => c.mu = v,
+                Param::Krv => t.krv_n_per_m = v,
+                Param::Krl => t.krl_n_per_m = v,
+                Param::Crv => t.crv_n_s_per_m = v,
+                Param::Crl => t.crl_n_s_per_m = v,
+                Param::Ksv => t.ksv_n_per_m = v,
+                Param::Ksl => t.ksl_n_per_m = v,
+                Param::Csv => t.csv_n_s_per_m = v,
+                Param::Csl => t.csl_n_s_per_m = v,
+                Param::SleeperSpacingM => t.sleeper_spacing_m = v,
+                Param::TrackLengthM => t.track_length_m = v,
+                Param::FMinHz => c.solver.f_min_hz = v,
+                Param::FMaxHz => c.solver.f_max_hz = v,
+                Param::FExtractHz => c.solver.f_extract_hz = v,
+                _ => {}
+            }
+        }
+        c
+    }
+
+    /// The curve and the curving friction coefficient of a point (with `from_curve`).
+    pub fn curve_for(&self, values: &[f64]) -> (Curve, f64) {
+        let mut curve = self.base_curve;
+        let mut mu = self.vehicle.contact.mu;
+        for (s, &v) in self.params.iter().zip(values) {
+            match s.param {
+                Param::RadiusM => curve.radius_m = v,
+                Param::CantMm => curve.cant_m = v * 1e-3,
+                Param::SpeedKmh => curve.speed_mps = v / 3.6,
+                Param::CurveMu => mu = v,
+                _ => {}
+            }
+        }
+        (curve, mu)
+    }
+
+    /// `op` with the point's operating-point parameters applied, in the order of
+    /// [`PARAMETERS`] (both-wheel traction angle before the per-wheel ones).
+    pub fn overridden(&self, mut op: OperatingPoint, values: &[f64]) -> OperatingPoint {
+        let mut order: Vec<usize> = (0..self.params.len()).collect();
+        order.sort_by_key(|&k| self.params[k].param);
+        for k in order {
+            let v = values[k];
+            let (h, l) = (&mut op.high, &mut op.low);
+            match self.params[k].param {
+                Param::SpeedKmh => op.speed_mps = v / 3.6,
+                Param::ContactAngleHighDeg => h.contact_angle_deg = v,
+                Param::ContactAngleLowDeg => l.contact_angle_deg = v,
+                Param::TractionAngleDeg => {
+                    h.traction_angle_deg = v;
+                    l.traction_angle_deg = v;
+                }
+                Param::TractionAngleHighDeg => h.traction_angle_deg = v,
+                Param::TractionAngleLowDeg => l.traction_angle_deg = v,
+                Param::LateralCreepSignHigh => h.lateral_creep_sign = v,
+                Param::LateralCreepSignLow => l.lateral_creep_sign = v,
+                Param::LongitudinalCreepSignHigh => h.longitudinal_creep_sign = v,
+                Param::LongitudinalCreepSignLow => l.longitudinal_creep_sign = v,
+                Param::SaturationHigh => h.saturation = v,
+                Param::SaturationLow => l.saturation = v,
+                Param::NormalForceHighN => h.normal_force_n = Some(v),
+                Param::NormalForceLowN => l.normal_force_n = Some(v),
+                _ => {}
+            }
+        }
+        op
+    }
+
+    /// Resolves every point (curving in parallel in the current rayon pool) and groups the
+    /// points by model.
+    pub fn plan(&self) -> Result<Plan<'_>, String> {
+        self.validate()?;
+        let n = self.len();
+        let curving: HashMap<[u64; 4], CurvingResult> = if self.from_curve {
+            let mut keys: Vec<[u64; 4]> = (0..n)
+                .map(|i| curve_key(self.curve_for(&self.point_values(i))))
+                .collect();
+            keys.sort_unstable();
+            keys.dedup();
+            keys.into_par_iter()
+                .map(|key| {
+                    let curve = Curve {
+                        radius_m: f64::from_bits(key[0]),
+                        speed_mps: f64::from_bits(key[1]),
+                        cant_m: f64::from_bits(key[2]),
+                        ..self.base_curve
+                    };
+                    let mut vehicle = self.vehicle.clone();
+                    vehicle.contact.mu = f64::from_bits(key[3]);
+                    let result = curve_operating_point(&vehicle, &curve).map(|(op, r)| {
+                        let w = &r.wheelsets[0];
+                        (op, [w.lateral_displacement_mm, w.angle_of_attack_mrad])
+                    });
+                    (key, result)
+                })
+                .collect()
+        } else {
+            HashMap::new()
+        };
+        let mut points = Vec::with_capacity(n);
+        let mut groups: Vec<Group> = Vec::new();
+        let mut by_key: HashMap<Vec<u64>, usize> = HashMap::new();
+        for index in 0..n {
+            let values = self.point_values(index);
+            let resolved = if self.from_curve {
+                match &curving[&curve_key(self.curve_for(&values))] {
+                    Ok((op, state)) => Resolved {
+                        op: Ok(self.overridden(*op, &values)),
+                        curving: Some(*state),
+                    },
+                    Err(e) => Resolved {
+                        op: Err(e.clone()),
+                        curving: None,
+                    },
+                }
+            } else {
+                Resolved {
+                    op: Ok(self.overridden(self.base_op, &values)),
+                    curving: None,
+                }
+            };
+            if let Ok(op) = &resolved.op {
+                let key = self.model_key(&values, op);
+                let g = *by_key.entry(key).or_insert_with(|| {
+                    groups.push(Group {
+                        members: Vec::new(),
+                    });
+                    groups.len() - 1
+                });
+                groups[g].members.push(index);
+            }
+            points.push(resolved);
+        }
+        Ok(Plan {
+            sweep: self,
+            points,
+            groups,
+        })
+    }
+
+    /// What selects the model of a point: the configuration apart from μ, the contact angles
+    /// and the given normal forces; with equilibrium normal forces and
+    /// `equilibrium_per_point`, also the friction state.
+    fn model_key(&self, values: &[f64], op: &OperatingPoint) -> Vec<u64> {
+        let mut key: Vec<u64> = self
+            .params
+            .iter()
+            .zip(values)
+            .filter(|(s, _)| matches!(s.param.info().role, Role::Config) && s.param != Param::Mu)
+            .map(|(_, v)| v.to_bits())
+            .collect();
+        let forces_given = op.high.normal_force_n.is_some() && op.low.normal_force_n.is_some();
+        for w in [op.high, op.low] {
+            key.push(w.contact_angle_deg.to_bits());
+            key.push(w.normal_force_n.map_or(u64::MAX, f64::to_bits));
+            if self.equilibrium_per_point && !forces_given {
+                key.extend(
+                    [
+                        w.traction_angle_deg,
+                        w.lateral_creep_sign,
+                        w.longitudinal_creep_sign,
+                        w.saturation,
+                    ]
+                    .map(f64::to_bits),
+                );
+            }
+        }
+        if self.equilibrium_per_point && !forces_given {
+            key.push(self.config_for(values).mu.to_bits());
+        }
+        key
+    }
+
+    /// Runs every point in the current rayon pool and returns the outcomes in sweep order.
+    pub fn run_in_memory(&self) -> Result<Vec<PointOutcome>, String> {
+        let plan = self.plan()?;
+        let outcomes = std::sync::Mutex::new(Vec::with_capacity(self.len()));
+        plan.execute(&vec![false; self.len()], &|o, _| {
+            outcomes.lock().expect("outcomes").push(o.clone())
+        });
+        let mut outcomes = outcomes.into_inner().expect("outcomes");
+        outcomes.sort_by_key(|o| o.index);
+        Ok(outcomes)
+    }
+}
+
+/// The leading wheelset's operating point and (lateral displacement, angle of attack) of one
+/// curve, or why the curving failed.
+type CurvingResult = Result<(OperatingPoint, [f64; 2]), String>;
+
+fn curve_key((curve, mu): (Curve, f64)) -> [u64; 4] {
+    [curve.radius_m, curve.speed_mps, curve.cant_m, mu].map(f64::to_bits)
+}
+
+impl Plan<'_> {
+    /// Models to prepare for the points not `done`.
+    pub fn builds_needed(&self, done: &[bool]) -> usize {
+        self.groups
+            .iter()
+            .filter(|g| g.members.iter().any(|&i| !done[i]))
+            .count()
+    }
+
+    /// Analyses every point not `done` in the current rayon pool; `on_row` hears each outcome
+    /// (with its report when it has one) as it finishes, from any thread.
+    pub fn execute(
+        &self,
+        done: &[bool],
+        on_row: &(dyn Fn(&PointOutcome, Option<&StabilityReport>) + Sync),
+    ) -> ExecutionStats {
+        let sweep = self.sweep;
+        let stats = std::sync::Mutex::new(ExecutionStats::default());
+        let emit = |outcome: PointOutcome, report: Option<&StabilityReport>| {
+            {
+                let mut s = stats.lock().expect("stats");
+                s.computed += 1;
+                s.failed += usize::from(outcome.summary.is_none());
+            }
+            on_row(&outcome, report);
+        };
+        let failed = |index: usize, op: Option<OperatingPoint>, error: String| PointOutcome {
+            index,
+            values: sweep.point_values(index),
+            summary: None,
+            op,
+            curving: self.points[index].curving,
+            error: Some(error),
+        };
+        // Points without an operating point (curving failed).
+        for (index, p) in self.points.iter().enumerate() {
+            if let (Err(e), false) = (&p.op, done[index]) {
+                emit(failed(index, None, e.clone()), None);
+            }
+        }
+        // At most one model per thread at a time (memory): as many workers as threads, each
+        // taking the next group; a worker waiting inside a parallel kernel may run another
+        // worker's tasks, but never starts a further model.
+        let pending: Vec<(&Group, Vec<usize>)> = self
+            .groups
+            .iter()
+            .map(|g| (g, g.members.iter().copied().filter(|&i| !done[i]).collect()))
+            .filter(|(_, todo): &(&Group, Vec<usize>)| !todo.is_empty())
+            .collect();
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let workers = rayon::current_num_threads().min(pending.len());
+        let run_group = |group: &Group, todo: &[usize]| {
+            let first = group.members[0];
+            let first_op = *self.points[first]
+                .op
+                .as_ref()
+                .expect("grouped points resolve");
+            let config = sweep.config_for(&sweep.point_values(first));
+            stats.lock().expect("stats").model_builds += 1;
+            let prepared = catch_unwind(AssertUnwindSafe(|| {
+                PreparedAnalysis::new(&config, &first_op, &mut |_| {})
+            }))
+            .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
+            let prepared = match prepared {
+                Ok(p) => p,
+                Err(e) => {
+                    for &i in todo {
+                        let op = self.points[i].op.as_ref().ok().copied();
+                        emit(failed(i, op, e.clone()), None);
+                    }
+                    return;
+                }
+            };
+            todo.par_iter().with_max_len(1).for_each(|&i| {
+                let values = sweep.point_values(i);
+                let op = *self.points[i].op.as_ref().expect("grouped points resolve");
+                let mu = sweep.config_for(&values).mu;
+                let result = catch_unwind(AssertUnwindSafe(|| prepared.analyse(mu, &op)))
+                    .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
+                match result {
+                    Ok(report) => {
+                        let mut used = op;
+                        for (w, c) in [&mut used.high, &mut used.low]
+                            .into_iter()
+                            .zip(&report.contacts)
+                        {
+                            w.normal_force_n = Some(c.input.normal_force_n);
+                        }
+                        emit(
+                            PointOutcome {
+                                index: i,
+                                values,
+                                summary: Some(PointSummary::of(&report)),
+                                op: Some(used),
+                                curving: self.points[i].curving,
+                                error: None,
+                            },
+                            Some(&report),
+                        );
+                    }
+                    Err(e) => emit(failed(i, Some(op), e), None),
+                }
+            });
+        };
+        rayon::scope(|scope| {
+            for _ in 0..workers {
+                scope.spawn(|_| loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some((group, todo)) = pending.get(k) else {
+                        break;
+                    };
+                    run_group(group, todo);
+                });
+            }
+        });
+        stats.into_inner().expect("stats")
+    }
+}
+
+fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
+    panic
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "panic".into())
+}

@@ -1,0 +1,363 @@
+//! The sweep's CSV: one row per point, written and flushed as points finish, resumable.
+//!
+//! * Header: the input columns (parameter names with units) in the order given, then
+//!   [`super::RESULT_COLUMNS`], [`super::OPERATING_POINT_COLUMNS`], with `from_curve`
+//!   [`super::CURVING_COLUMNS`], and `error`.
+//! * Resume: an existing file is read; its header must be this sweep's, and the fingerprint
+//!   next to it (`FILE.sweep.json`: parameters and values, configuration, vehicle) must match,
+//!   else the sweep stops with an error — rows of two sweeps are never mixed. Its complete rows
+//!   are kept (a partial last line, from a kill in mid-write, is dropped), the missing points
+//!   are computed and appended, and at the end the file is rewritten in sweep order: an
+//!   interrupted and resumed sweep gives the same bytes as an uninterrupted one.
+//! * Numbers are written in Rust's shortest round-trip form (same value, same text). The values
+//!   themselves are reproducible for the same thread count: the parallel linear algebra (faer)
+//!   splits its sums by the number of threads, so another `jobs` changes the last digits. The
+//!   fingerprint file records the thread count, and a resume with another one warns.
+
+use std::collections::HashMap;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::{fmt_value, PointOutcome, Sweep};
+
+/// What a CSV sweep did.
+#[derive(Debug, Clone, Serialize)]
+pub struct CsvSummary {
+    /// The CSV file.
+    pub out: PathBuf,
+    /// The fingerprint file beside it.
+    pub fingerprint_file: PathBuf,
+    /// Points in the sweep.
+    pub points: usize,
+    /// Points found finished in the existing file.
+    pub resumed: usize,
+    /// Points computed now.
+    pub computed: usize,
+    /// Points without a result (the `error` column says why), in the whole file.
+    pub failed: usize,
+    /// Models prepared now.
+    pub model_builds: usize,
+    /// Points with at least one unstable mode, in the whole file.
+    pub unstable_points: usize,
+    /// Least damping ratio over the file, and the point where it occurs.
+    pub least_damping_ratio: Option<f64>,
+    /// `name=value, …` of that point.
+    pub least_damping_at: Option<String>,
+    /// Threads.
+    pub jobs: usize,
+    /// Wall-clock seconds of this run.
+    pub seconds: f64,
+    /// The CSV columns.
+    pub columns: Vec<String>,
+}
+
+/// One CSV line (with its newline) of `fields`.
+pub fn csv_line<S: AsRef<str>>(fields: &[S]) -> String {
+    let mut writer = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    writer
+        .write_record(fields.iter().map(|f| f.as_ref()))
+        .expect("writing to memory");
+    String::from_utf8(writer.into_inner().expect("writing to memory")).expect("UTF-8 fields")
+}
+
+fn parse_line(line: &str) -> Option<Vec<String>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(line.as_bytes());
+    let record = reader.records().next()?.ok()?;
+    Some(record.iter().map(str::to_string).collect())
+}
+
+/// The fingerprint file of `out`: `out` with `.sweep.json` appended.
+pub fn fingerprint_path(out: &Path) -> PathBuf {
+    let mut name = out.as_os_str().to_os_string();
+    name.push(".sweep.json");
+    PathBuf::from(name)
+}
+
+fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+    let mut tmp = path.as_os_str().to_os_string();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Complete rows of an existing `out`, by point index.
+fn existing_rows(
+    sweep: &Sweep,
+    out: &Path,
+    header_line: &str,
+    threads: &mut Option<usize>,
+) -> Result<Vec<Option<String>>, String> {
+    let n = sweep.len();
+    let mut rows = vec![None; n];
+    let text = match std::fs::read(out) {
+        Ok(bytes) => String::from_utf8(bytes).map_err(|_| {
+            format!(
+                "{} exists and is not a sweep CSV (not UTF-8): use another --out or delete it",
+                out.display()
+            )
+        })?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(rows),
+        Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
+    };
+    if text.is_empty() {
+        return Ok(rows);
+    }
+    // Only newline-terminated lines are complete.
+    let complete = match text.rfind('\n') {
+        Some(end) => &text[..=end],
+        None => "",
+    };
+    let mut lines = complete.split_inclusive('\n');
+    match lines.next() {
+        Some(first) if first == header_line => {}
+        None if header_line.starts_with(&text) => return Ok(rows),
+        _ => {
+            let found = text.lines().next().unwrap_or("");
+            return Err(format!(
+                "{} exists with another header ('{}…'): it holds a different sweep; use another --out or delete it",
+                out.display(),
+                found.chars().take(60).collect::<String>()
+            ));
+        }
+    }
+    let fingerprint = fingerprint_path(out);
+    let has_rows = complete.len() > header_line.len();
+    if has_rows {
+        if let Ok(saved) = std::fs::read_to_string(&fingerprint) {
+            let mut saved: serde_json::Value =
+                serde_json::from_str(&saved).unwrap_or(serde_json::Value::Null);
+            *threads = saved
+                .as_object_mut()
+                .and_then(|o| o.remove("threads"))
+                .and_then(|t| t.as_u64())
+                .map(|t| t as usize);
+            let expected: serde_json::Value =
+                serde_json::from_str(&sweep.fingerprint()).expect("fingerprints are JSON");
+            if saved != expected {
+                return Err(format!(
+                    "{} was written by a different sweep (parameter values, configuration or vehicle differ from {}): use another --out or delete both files",
+                    out.display(),
+                    fingerprint.display()
+                ));
+            }
+        }
+    }
+    let inputs = sweep.params.len();
+    let columns = sweep.header().len();
+    let key = |fields: &[String]| fields[..inputs].join("\u{1f}");
+    let index_of: HashMap<String, usize> = (0..n)
+        .map(|i| {
+            let values: Vec<String> = sweep.point_values(i).into_iter().map(fmt_value).collect();
+            (key(&values), i)
+        })
+        .collect();
+    for line in lines {
+        let Some(fields) = parse_line(line) else {
+            continue;
+        };
+        if fields.len() != columns {
+            continue;
+        }
+        match index_of.get(&key(&fields)) {
+            Some(&i) => {
+                if rows[i].is_none() {
+                    rows[i] = Some(line.to_string());
+                }
+            }
+            None => {
+                return Err(format!(
+                    "{} holds a row ({}) that is not a point of this sweep: use another --out or delete it",
+                    out.display(),
+                    fields[..inputs].join(",")
+                ))
+            }
+        }
+    }
+    Ok(rows)
+}
+
+fn duration(seconds: f64) -> String {
+    if seconds < 90.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 90.0 * 60.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
+}
+
+struct Writer {
+    file: std::fs::File,
+    rows: Vec<Option<String>>,
+    computed: usize,
+    error: Option<String>,
+    last_report: Instant,
+}
+
+/// Runs `sweep` into the CSV `out` with `jobs` threads, resuming from what `out` holds;
+/// `progress` prints a progress line on stderr.
+pub fn run_to_csv(
+    sweep: &Sweep,
+    out: &Path,
+    jobs: usize,
+    progress: bool,
+) -> Result<CsvSummary, String> {
+    let started = Instant::now();
+    sweep.validate()?;
+    if jobs == 0 {
+        return Err("--jobs must be at least 1".into());
+    }
+    let header = sweep.header();
+    let header_line = csv_line(&header);
+    let mut threads_before = None;
+    let rows = existing_rows(sweep, out, &header_line, &mut threads_before)?;
+    let done: Vec<bool> = rows.iter().map(Option::is_some).collect();
+    let resumed = done.iter().filter(|&&d| d).count();
+    let n = sweep.len();
+    // Start from a clean file: the header and the complete rows found.
+    let mut text = header_line.clone();
+    for row in rows.iter().flatten() {
+        text.push_str(row);
+    }
+    write_atomically(out, &text)?;
+    let fingerprint = fingerprint_path(out);
+    let mut stamp: serde_json::Value =
+        serde_json::from_str(&sweep.fingerprint()).expect("fingerprints are JSON");
+    stamp["threads"] = jobs.into();
+    std::fs::write(
+        &fingerprint,
+        serde_json::to_string_pretty(&stamp).expect("JSON") + "\n",
+    )
+    .map_err(|e| format!("cannot write {}: {e}", fingerprint.display()))?;
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(out)
+        .map_err(|e| format!("cannot open {}: {e}", out.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| format!("cannot start {jobs} threads: {e}"))?;
+    let terminal = std::io::stderr().is_terminal();
+    let todo = n - resumed;
+    let writer = Mutex::new(Writer {
+        file,
+        rows,
+        computed: 0,
+        error: None,
+        last_report: Instant::now(),
+    });
+    let stats = pool.install(|| -> Result<super::ExecutionStats, String> {
+        let plan = sweep.plan()?;
+        if let (Some(before), true) = (threads_before, resumed > 0 && todo > 0) {
+            if before != jobs && progress {
+                eprintln!("sweep: warning: resuming with {jobs} thread(s) a file started with {before}: the parallel linear algebra splits its sums by the thread count, so the new rows may differ from an uninterrupted run in the last digits (use --jobs {before} for identical bytes)");
+            }
+        }
+        if progress && todo > 0 {
+            eprintln!(
+                "sweep: {n} points ({resumed} already in {}), {} model(s) to build, {jobs} thread(s)",
+                out.display(),
+                plan.builds_needed(&done)
+            );
+        }
+        let computing = Instant::now();
+        let on_row = |outcome: &PointOutcome, _: Option<&crate::stability::StabilityReport>| {
+            let mut fields: Vec<String> = outcome.values.iter().copied().map(fmt_value).collect();
+            fields.extend(outcome.fields(sweep.from_curve));
+            let line = csv_line(&fields);
+            let mut w = writer.lock().expect("sweep writer");
+            if w.error.is_none() {
+                if let Err(e) = w
+                    .file
+                    .write_all(line.as_bytes())
+                    .and_then(|_| w.file.flush())
+                {
+                    w.error = Some(format!("cannot write {}: {e}", out.display()));
+                }
+            }
+            w.rows[outcome.index] = Some(line);
+            w.computed += 1;
+            let count = w.computed;
+            if progress && (terminal || count == todo || w.last_report.elapsed().as_secs_f64() > 10.0)
+            {
+                w.last_report = Instant::now();
+                let per_point = computing.elapsed().as_secs_f64() / count as f64;
+                let line = format!(
+                    "sweep: {}/{n} points, {per_point:.2} s/point, ETA {}",
+                    resumed + count,
+                    duration(per_point * (todo - count) as f64)
+                );
+                if terminal {
+                    eprint!("\r{line}   ");
+                    if count == todo {
+                        eprintln!();
+                    }
+                } else {
+                    eprintln!("{line}");
+                }
+                let _ = std::io::stderr().flush();
+            }
+        };
+        Ok(plan.execute(&done, &on_row))
+    })?;
+    let w = writer.into_inner().expect("sweep writer");
+    if let Some(e) = w.error {
+        return Err(e);
+    }
+    let mut text = header_line;
+    let column = |name: &str| header.iter().position(|h| h == name).expect("column");
+    let (c_unstable, c_min, c_error) = (
+        column("n_unstable"),
+        column("min_damping_ratio"),
+        column(super::ERROR_COLUMN),
+    );
+    let (mut failed, mut unstable, mut least): (usize, usize, Option<(f64, usize)>) = (0, 0, None);
+    for (i, row) in w.rows.iter().enumerate() {
+        let row = row
+            .as_ref()
+            .ok_or_else(|| format!("internal error: point {i} of the sweep has no row"))?;
+        text.push_str(row);
+        let fields = parse_line(row).unwrap_or_default();
+        if fields.get(c_error).is_some_and(|e| !e.is_empty()) {
+            failed += 1;
+        }
+        if fields
+            .get(c_unstable)
+            .and_then(|v| v.parse::<usize>().ok())
+            .is_some_and(|k| k > 0)
+        {
+            unstable += 1;
+        }
+        if let Some(xi) = fields.get(c_min).and_then(|v| v.parse::<f64>().ok()) {
+            if least.is_none_or(|(l, _)| xi < l) {
+                least = Some((xi, i));
+            }
+        }
+    }
+    write_atomically(out, &text)?;
+    Ok(CsvSummary {
+        out: out.to_path_buf(),
+        fingerprint_file: fingerprint,
+        points: n,
+        resumed,
+        computed: stats.computed,
+        failed,
+        model_builds: stats.model_builds,
+        unstable_points: unstable,
+        least_damping_ratio: least.map(|l| l.0),
+        least_damping_at: least.map(|(_, i)| sweep.describe(&sweep.point_values(i))),
+        jobs,
+        seconds: started.elapsed().as_secs_f64(),
+        columns: header,
+    })
+}
