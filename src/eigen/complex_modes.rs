@@ -5,8 +5,11 @@
 //! the 2N companion (state-space) problem
 //!
 //! ```text
-//! A z = λ z,   A = [ 0, I ; −M_r⁻¹K_r, −M_r⁻¹C_r ],   z = [q; λq]
+//! A z = λ z,   A = [ 0, ω_s I ; −M_r⁻¹K_r/ω_s, −M_r⁻¹C_r ],   z = [ω_s q; λq]
 //! ```
+//!
+//! (scaled by ω_s = √‖M_r⁻¹K_r‖_max so both off-diagonal blocks have one size; the
+//! eigenvalues are those of the unscaled form)
 //!
 //! is solved densely. Each conjugate pair λ = σ ± iω_d gives one mode with frequency
 //! f = |Im λ|/2π and effective damping ratio ξ = −2 Re λ/|Im λ| (DESIGN.md §3; for a viscously
@@ -180,17 +183,19 @@ pub fn companion_modes(
 /// sin/cos modes, λ ≈ 2643i) whose eigenvector the back substitution cannot pin down; the
 /// eigenvalue itself is unaffected.
 fn check_eigenpairs(a: MatRef<'_, f64>, s: &[c64], u: &[Vec<c64>]) -> Result<f64, EigenError> {
-    let mut worst: f64 = 0.0;
     let norm_a = a.norm_l2();
     let n = a.nrows();
-    for (k, (lambda, z)) in s.iter().zip(u).enumerate() {
-        let (z_re, z_im): (Vec<f64>, Vec<f64>) = z.iter().map(|v| (v.re, v.im)).unzip();
-        let (az_re, az_im) = (
-            a * MatRef::from_column_major_slice(&z_re, n, 1),
-            a * MatRef::from_column_major_slice(&z_im, n, 1),
-        );
+    // Conjugate pairs share their residual: check the members with Im λ ≥ 0, all at once as
+    // two matrix products A Re Z and A Im Z.
+    let checked: Vec<usize> = (0..s.len()).filter(|&k| s[k].im >= 0.0).collect();
+    let z_re = Mat::<f64>::from_fn(n, checked.len(), |i, c| u[checked[c]][i].re);
+    let z_im = Mat::<f64>::from_fn(n, checked.len(), |i, c| u[checked[c]][i].im);
+    let (az_re, az_im) = (a * &z_re, a * &z_im);
+    let mut worst: f64 = 0.0;
+    for (c, &k) in checked.iter().enumerate() {
+        let (lambda, z) = (s[k], &u[k]);
         let residual = (0..n)
-            .map(|i| (c64::new(az_re[(i, 0)], az_im[(i, 0)]) - *lambda * z[i]).norm_sqr())
+            .map(|i| (c64::new(az_re[(i, c)], az_im[(i, c)]) - lambda * z[i]).norm_sqr())
             .sum::<f64>()
             .sqrt();
         let z_norm = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();

@@ -13,7 +13,8 @@
 //! Checks: by the Courant–Fischer theorem the k-th Ritz value is never below the k-th
 //! eigenvalue, so fewer Ritz values than eigenvalues can lie below ω_max²; the inertia of the
 //! coupled K − ω_max² M (one sparse LDLᵀ) gives the true count, and every synthesised mode's
-//! true residual ‖Kφ − λMφ‖ / ‖Kφ‖ is measured on the full matrices.
+//! true residual ‖Kφ − λMφ‖ / max(‖Kφ‖, max(|λ|, 0.01 ω_max²)‖Mφ‖) is measured on the full
+//! matrices (the floor keeps rigid-body modes, where Kφ ≈ 0, relative to the interval).
 
 use std::time::Instant;
 

@@ -3,8 +3,10 @@
 //! shares, and the verdict (unstable count, least ξ, corrugation wavelength v/f).
 //!
 //! Energy share of component c in a complex mode φ: the kinetic-energy distribution
-//! e_c = Re(φ_cᴴ (Mφ)_c) / Re(φᴴ M φ) over the equations of c's nodes (M couples no two
-//! components: consistent masses stay inside their elements).
+//! e_c = Re(φ_cᴴ (Mφ)_c) / Re(φᴴ M φ) over the equations of c's nodes. M couples no two of
+//! wheelset, rails and sleepers (consistent masses stay inside their elements), so those
+//! shares are exact; the split of the wheelset into wheels and axle attributes the wheel-seat
+//! nodes (shared by both) to the wheels.
 
 use std::collections::BTreeMap;
 use std::time::Instant;

@@ -47,7 +47,8 @@ pub struct SolverSettings {
     pub f_min_hz: f64,
     /// Upper end of the reporting band (Hz).
     pub f_max_hz: f64,
-    /// Real modes are extracted up to this frequency (Hz), at least 1.5 × f_max.
+    /// Real modes are extracted up to this frequency (Hz): default 1.5 × f_max (the issue's
+    /// minimum for the default band), and never below f_max.
     pub f_extract_hz: f64,
     /// A mode is reported unstable when ξ is below this (−1e−6).
     pub unstable_below: f64,

@@ -3,7 +3,7 @@
 //! contact springs, so each is solved alone — its modes do not depend on the operating point
 //! and are cached on disk — and the coupled modes follow from a small Rayleigh–Ritz problem on
 //! the component modes plus the residual vectors of unit loads at the four contact points
-//! (three directions each, two Krylov blocks).
+//! (three directions each, four Krylov blocks).
 
 use std::time::Instant;
 
@@ -17,8 +17,8 @@ use crate::fe::point::relative_along;
 use crate::fe::SystemMatrices;
 use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
 
-/// Krylov blocks of residual vectors per contact load (static flexibility and its first
-/// dynamic correction).
+/// Krylov blocks of residual vectors per contact load: the static flexibility and three
+/// dynamic corrections (docs/numerics.md: one block left 4e−4 in ξ, four leave 6e−7).
 const RESIDUAL_DEPTH: usize = 4;
 
 /// What the synthesis did, for the report.
