@@ -129,3 +129,29 @@ fn bad_operating_points_are_errors() {
     assert!(StabilityConfig::from_toml_str("[track]\nnot_a_key = 1\n").is_err());
     assert!(StabilityConfig::from_toml_str("mu = -0.1\n").is_err());
 }
+
+#[test]
+fn configuration_errors_name_the_line_and_the_reason() {
+    let duplicate = StabilityConfig::from_toml_str("[track]\nKRV = 1e8\nKRV = 2e8\n").unwrap_err();
+    assert!(
+        duplicate.contains("line 3") && duplicate.contains("duplicate"),
+        "{duplicate}"
+    );
+    let material = StabilityConfig::from_toml_str("[wheelset.material]\ncolour = 1\n").unwrap_err();
+    assert!(material.contains("colour"), "{material}");
+    let partial = StabilityConfig::from_toml_str("[wheelset.material]\ndensity_kg_m3 = 7850.0\n")
+        .expect("a partial material table keeps the other defaults");
+    assert_eq!(partial.wheelset.material.poisson_ratio, 0.3);
+    let tread = StabilityConfig::from_toml_str("[wheelset.wheel.tread]\npoints = [[0.0, 0.0]]\n")
+        .unwrap_err();
+    assert!(tread.contains("at least two points"), "{tread}");
+    let reversed = StabilityConfig::from_toml_str(
+        "[wheelset.wheel.tread]\npoints = [[0.065, 0.0065], [0.0, 0.0], [-0.07, 0.027]]\n",
+    )
+    .unwrap();
+    let sorted = StabilityConfig::from_toml_str(
+        "[wheelset.wheel.tread]\npoints = [[-0.07, 0.027], [0.0, 0.0], [0.065, 0.0065]]\n",
+    )
+    .unwrap();
+    assert_eq!(reversed, sorted, "tread points are sorted on reading");
+}

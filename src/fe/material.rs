@@ -2,8 +2,10 @@
 
 use nalgebra::SMatrix;
 
-/// Linear isotropic elastic material, SI units.
+/// Linear isotropic elastic material, SI units. In a configuration, missing keys keep the
+/// paper's steel and unknown keys are errors, like every other table.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Material {
     /// Young's modulus E (Pa).
     pub youngs_modulus_pa: f64,
@@ -11,6 +13,12 @@ pub struct Material {
     pub poisson_ratio: f64,
     /// Mass density ρ (kg/m³).
     pub density_kg_m3: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material::PAPER_STEEL
+    }
 }
 
 impl Material {

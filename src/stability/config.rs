@@ -127,8 +127,15 @@ impl Default for StabilityConfig {
 impl StabilityConfig {
     /// Reads a TOML configuration; unknown keys are errors.
     pub fn from_toml_str(text: &str) -> Result<StabilityConfig, String> {
-        let config: StabilityConfig =
-            toml::from_str(text).map_err(|e| format!("configuration: {}", e.message()))?;
+        let config: StabilityConfig = toml::from_str(text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|span| text[..span.start].matches('\n').count() + 1);
+            match line {
+                Some(line) => format!("configuration, line {line}: {}", e.message()),
+                None => format!("configuration: {}", e.message()),
+            }
+        })?;
         config.validate()?;
         Ok(config)
     }

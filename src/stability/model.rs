@@ -103,7 +103,18 @@ pub fn build_stability_model(
         .map(|(c, p)| p[2] + c.rolling_radius_m)
         .sum::<f64>()
         / 2.0;
-    let wheelset = build_wheelset(&mut model, &config.wheelset, [0.0, 0.0, axle_z])
+    // The mesh sits at the nominal height (rail tops + nominal rolling radius), whatever the
+    // contact angles: the wheelset's matrices are then bit-identical across operating points,
+    // so its component modes come from the cache. The contact springs join the tread and
+    // rail points across the few-mm vertical gap this leaves (recorded below); the lever arms
+    // of the equilibrium use the contact geometry's axle height `axle_z`.
+    let rail_top_z = [Side::High, Side::Low]
+        .iter()
+        .map(|&side| track.rail(side).position([0.0, HEIGHT_MM * 1e-3], 0.0)[2])
+        .sum::<f64>()
+        / 2.0;
+    let mesh_axle_z = rail_top_z + radius;
+    let wheelset = build_wheelset(&mut model, &config.wheelset, [0.0, 0.0, mesh_axle_z])
         .map_err(|e| e.to_string())?;
     let (contacts, source) =
         if let (Some(_), Some(_)) = (op.high.normal_force_n, op.low.normal_force_n) {

@@ -31,8 +31,23 @@ use crate::fe::ModelError;
 /// The tread outer contour z(s) (m), piecewise linear through points in increasing s;
 /// constant beyond its ends.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "TreadPoints")]
 pub struct TreadContour {
     points: Vec<(f64, f64)>,
+}
+
+/// The serialised form of a [`TreadContour`]; read through [`TreadContour::from_points`], so a
+/// configuration's points are sorted, de-duplicated and checked like any other.
+#[derive(serde::Deserialize)]
+struct TreadPoints {
+    points: Vec<(f64, f64)>,
+}
+
+impl TryFrom<TreadPoints> for TreadContour {
+    type Error = String;
+    fn try_from(raw: TreadPoints) -> Result<Self, String> {
+        TreadContour::from_points(&raw.points).map_err(|e| e.0)
+    }
 }
 
 impl TreadContour {
