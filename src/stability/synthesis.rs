@@ -83,6 +83,9 @@ pub fn synthesized_modes(
         .then(mode_cache::default_cache_dir)
         .flatten();
     let mut bases = Vec::new();
+    // Progress counts across the components: modes found so far of those known so far.
+    let start = Instant::now();
+    let mut modes_before = 0;
     let mut summaries = Vec::new();
     for (name, wanted) in [("wheelset", true), ("track", false)] {
         let t = Instant::now();
@@ -97,7 +100,14 @@ pub fn synthesized_modes(
         let modes = match cached {
             Some(modes) => modes,
             None => {
-                let modes = real_modes_with_progress(&component, &settings, progress)
+                let mut cumulative = |p: Progress| {
+                    progress(Progress {
+                        found: modes_before + p.found,
+                        expected: modes_before + p.expected,
+                        elapsed_seconds: start.elapsed().as_secs_f64(),
+                    })
+                };
+                let modes = real_modes_with_progress(&component, &settings, &mut cumulative)
                     .map_err(|e| format!("{name} modes: {e}"))?;
                 if let Some(dir) = &cache_dir {
                     // A failed store only costs a recomputation next time.
@@ -120,6 +130,7 @@ pub fn synthesized_modes(
         )
         .map_err(|e| format!("{name} residual vectors: {e}"))?;
         let (n, m, r) = (equations.len(), modes.len(), residual.ncols());
+        modes_before += m;
         let vectors = Mat::from_fn(n, m + r, |i, k| {
             if k < m {
                 modes.shapes[(i, k)]
