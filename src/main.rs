@@ -7,9 +7,9 @@ use corrugation::cli::{self, CliResult};
 /// Friction-induced wheelset–track vibration (short-pitch rail corrugation) on curves.
 ///
 /// From a curve (radius, speed, cant) to the operating point of the leading wheelset
-/// (`curve`), the wheel–rail contact geometry (`geometry`), and — as the stability model lands —
-/// the complex eigenvalue stability verdict. Every command takes --help and --json; bad input
-/// exits with status 2 and a one-line reason.
+/// (`curve`), its complex eigenvalue stability (`stability`), both end to end through the FMU
+/// (`run`), what-if studies (`sweep`) and the wheel–rail contact geometry (`geometry`). Every
+/// command takes --help and --json; bad input exits with status 2 and a one-line reason.
 #[derive(Parser, Debug)]
 #[command(name = "corrugation", version, about, long_about)]
 struct Cli {
@@ -25,6 +25,9 @@ enum Command {
     Curve(cli::curve::CurveArgs),
     /// Complex eigenvalue stability of the wheelset and track at one operating point.
     Stability(cli::stability::StabilityArgs),
+    /// End to end: curve → leading wheelset's operating point → the FMU → stability verdict.
+    #[command(long_about = cli::run::LONG_ABOUT)]
+    Run(cli::run::RunArgs),
     /// What-if sweep over curve, operating-point, track and solver parameters, to a resumable CSV.
     #[command(long_about = cli::sweep::LONG_ABOUT)]
     Sweep(cli::sweep::SweepArgs),
@@ -41,7 +44,14 @@ fn main() {
         }
         Err(e) => {
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
+            let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+            let mut first = lines.next().unwrap_or("invalid arguments").to_string();
+            // "the following required arguments were not provided:" names them below.
+            if first.ends_with(':') {
+                if let Some(next) = lines.next() {
+                    first = format!("{first} {next}");
+                }
+            }
             eprintln!("{first} (see --help)");
             std::process::exit(2);
         }
@@ -50,6 +60,7 @@ fn main() {
         Command::Geometry(args) => cli::geometry::run(args),
         Command::Curve(args) => cli::curve::run(args),
         Command::Stability(args) => cli::stability::run(args),
+        Command::Run(args) => cli::run::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
         Command::Fmu(args) => cli::fmu::run(args),
     };

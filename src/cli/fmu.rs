@@ -113,35 +113,56 @@ fn build_cdylib(root: &Path) -> Result<PathBuf, CliError> {
         })
 }
 
-/// Runs the command.
-pub fn run(args: &FmuArgs) -> CliResult {
+/// The directory of this executable and the corrugation workspace above it, if any.
+pub fn exe_context() -> (Option<PathBuf>, Option<PathBuf>) {
     let exe_dir = std::env::current_exe()
         .ok()
         .and_then(|exe| exe.parent().map(Path::to_path_buf));
     let root = exe_dir.as_deref().and_then(workspace_root_above);
-    let so = match &args.so {
-        Some(so) if so.is_file() => so.clone(),
-        Some(so) => return Err(CliError(format!("--so {}: no such file", so.display()))),
+    (exe_dir, root)
+}
+
+/// The corrugation-fmu cdylib to package: `so` when given (it must exist), else
+/// libcorrugation_fmu.so beside this executable (`exe_dir`), else built with
+/// `cargo build --release -p corrugation-fmu` in the workspace `root` (said on stderr).
+pub fn locate_cdylib(
+    so: Option<&Path>,
+    exe_dir: Option<&Path>,
+    root: Option<&Path>,
+) -> Result<PathBuf, CliError> {
+    match so {
+        Some(so) if so.is_file() => Ok(so.to_path_buf()),
+        Some(so) => Err(CliError(format!("--so {}: no such file", so.display()))),
         None => {
-            let beside = exe_dir.as_deref().map(|d| d.join(CDYLIB_FILE_NAME));
-            match (beside, &root) {
-                (Some(so), _) if so.is_file() => so,
-                (_, Some(root)) => build_cdylib(root)?,
-                (beside, None) => {
-                    return Err(CliError(format!(
-                        "{} not found and no corrugation workspace above this executable: pass --so PATH",
-                        beside.map_or(CDYLIB_FILE_NAME.into(), |p| p.display().to_string())
-                    )))
-                }
+            let beside = exe_dir.map(|d| d.join(CDYLIB_FILE_NAME));
+            match (beside, root) {
+                (Some(so), _) if so.is_file() => Ok(so),
+                (_, Some(root)) => build_cdylib(root),
+                (beside, None) => Err(CliError(format!(
+                    "{} not found and no corrugation workspace above this executable: pass --so PATH",
+                    beside.map_or(CDYLIB_FILE_NAME.into(), |p| p.display().to_string())
+                ))),
             }
         }
-    };
+    }
+}
+
+/// Where `corrugation fmu` writes the FMU by default: target/fmu/WheelsetTrackStability.fmu
+/// in the workspace `root`, or ./WheelsetTrackStability.fmu outside one.
+pub fn default_fmu_path(root: Option<&Path>) -> PathBuf {
+    match root {
+        Some(root) => root.join("target").join("fmu").join(FMU_FILE_NAME),
+        None => PathBuf::from(FMU_FILE_NAME),
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &FmuArgs) -> CliResult {
+    let (exe_dir, root) = exe_context();
+    let so = locate_cdylib(args.so.as_deref(), exe_dir.as_deref(), root.as_deref())?;
     let out = match &args.out {
         Some(out) => out.clone(),
-        None => match &root {
-            Some(root) => root.join("target").join("fmu").join(FMU_FILE_NAME),
-            None => PathBuf::from(FMU_FILE_NAME),
-        },
+        None => default_fmu_path(root.as_deref()),
     };
     let report = package(&so, &out).map_err(|e| CliError(e.to_string()))?;
     if args.json {

@@ -1,7 +1,7 @@
 //! `corrugation stability`: the complex eigenvalue stability analysis of one operating point.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::stability::vtk::mode_shape_vtk;
 use crate::stability::{
@@ -34,12 +34,31 @@ pub struct StabilityArgs {
     /// Traction angle α of both wheels (deg): 0 lateral, 90 longitudinal saturated creep.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     traction_angle_deg: f64,
+    /// Traction angle α of the high wheel (deg); overrides --traction-angle-deg.
+    #[arg(long, allow_negative_numbers = true)]
+    traction_angle_high_deg: Option<f64>,
+    /// Traction angle α of the low wheel (deg); overrides --traction-angle-deg.
+    #[arg(long, allow_negative_numbers = true)]
+    traction_angle_low_deg: Option<f64>,
     /// Lateral creep-force sign on the high wheel (+1: toward the high rail).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     lateral_creep_sign_high: f64,
     /// Lateral creep-force sign on the low wheel (+1: toward the high rail).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     lateral_creep_sign_low: f64,
+    /// Longitudinal creep-force sign on the high wheel (+1: along the direction of travel;
+    /// matters only for α > 0).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    longitudinal_creep_sign_high: f64,
+    /// Longitudinal creep-force sign on the low wheel (+1: along the direction of travel).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    longitudinal_creep_sign_low: f64,
+    /// Creep saturation |F|/(μN) of the high wheel (1 = saturated): scales its friction term.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    saturation_high: f64,
+    /// Creep saturation |F|/(μN) of the low wheel (1 = saturated).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    saturation_low: f64,
     /// Friction coefficient μ (overrides the configuration).
     #[arg(long, allow_negative_numbers = true)]
     mu: Option<f64>,
@@ -67,9 +86,14 @@ pub struct StabilityArgs {
     json: bool,
 }
 
-/// Runs the command.
-pub fn run(args: &StabilityArgs) -> CliResult {
-    let mut config = match &args.config {
+/// The configuration of `--config FILE` (the defaults without it) with the `--mu` and
+/// `--fidelity` overrides, validated.
+pub fn load_config(
+    path: Option<&Path>,
+    mu: Option<f64>,
+    fidelity: Option<Fidelity>,
+) -> Result<StabilityConfig, CliError> {
+    let mut config = match path {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
@@ -78,41 +102,20 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         }
         None => StabilityConfig::default(),
     };
-    if let Some(mu) = args.mu {
+    if let Some(mu) = mu {
         config.mu = finite("--mu", mu)?;
     }
-    if let Some(f) = args.fidelity {
+    if let Some(f) = fidelity {
         config.fidelity = f;
     }
     config.validate().map_err(CliError)?;
-    let wheel =
-        |delta: f64, flag: &str, sign: f64, n: Option<f64>| -> Result<WheelInput, CliError> {
-            Ok(WheelInput {
-                contact_angle_deg: finite(flag, delta)?,
-                traction_angle_deg: finite("--traction-angle-deg", args.traction_angle_deg)?,
-                lateral_creep_sign: sign,
-                longitudinal_creep_sign: 1.0,
-                saturation: 1.0,
-                normal_force_n: n.map(|n| finite("normal force", n)).transpose()?,
-            })
-        };
-    let op = OperatingPoint {
-        high: wheel(
-            args.contact_angle_high_deg,
-            "--contact-angle-high-deg",
-            args.lateral_creep_sign_high,
-            args.normal_force_high_n,
-        )?,
-        low: wheel(
-            args.contact_angle_low_deg,
-            "--contact-angle-low-deg",
-            args.lateral_creep_sign_low,
-            args.normal_force_low_n,
-        )?,
-        speed_mps: finite("--speed-kmh", args.speed_kmh)? / 3.6,
-    };
-    let started = std::time::Instant::now();
-    let mut progress = |p: crate::eigen::Progress| {
+    Ok(config)
+}
+
+/// A progress callback for the real-mode extraction that reports on stderr once the solve has
+/// taken more than a second since `started`.
+pub fn progress_on_stderr(started: std::time::Instant) -> impl FnMut(crate::eigen::Progress) {
+    move |p: crate::eigen::Progress| {
         if started.elapsed().as_secs_f64() > 1.0 {
             eprint!(
                 "\rreal modes: {} / {} ({:.0} s)",
@@ -120,7 +123,63 @@ pub fn run(args: &StabilityArgs) -> CliResult {
             );
             let _ = std::io::stderr().flush();
         }
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &StabilityArgs) -> CliResult {
+    let config = load_config(args.config.as_deref(), args.mu, args.fidelity)?;
+    let traction = |flag: &str, own: Option<f64>| -> Result<f64, CliError> {
+        match own {
+            Some(alpha) => finite(flag, alpha),
+            None => finite("--traction-angle-deg", args.traction_angle_deg),
+        }
     };
+    let wheel = |side: &str,
+                 delta: f64,
+                 alpha: Option<f64>,
+                 signs: (f64, f64),
+                 saturation: f64,
+                 n: Option<f64>|
+     -> Result<WheelInput, CliError> {
+        Ok(WheelInput {
+            contact_angle_deg: finite(&format!("--contact-angle-{side}-deg"), delta)?,
+            traction_angle_deg: traction(&format!("--traction-angle-{side}-deg"), alpha)?,
+            lateral_creep_sign: signs.0,
+            longitudinal_creep_sign: signs.1,
+            saturation: finite(&format!("--saturation-{side}"), saturation)?,
+            normal_force_n: n
+                .map(|n| finite(&format!("--normal-force-{side}-n"), n))
+                .transpose()?,
+        })
+    };
+    let op = OperatingPoint {
+        high: wheel(
+            "high",
+            args.contact_angle_high_deg,
+            args.traction_angle_high_deg,
+            (
+                args.lateral_creep_sign_high,
+                args.longitudinal_creep_sign_high,
+            ),
+            args.saturation_high,
+            args.normal_force_high_n,
+        )?,
+        low: wheel(
+            "low",
+            args.contact_angle_low_deg,
+            args.traction_angle_low_deg,
+            (
+                args.lateral_creep_sign_low,
+                args.longitudinal_creep_sign_low,
+            ),
+            args.saturation_low,
+            args.normal_force_low_n,
+        )?,
+        speed_mps: finite("--speed-kmh", args.speed_kmh)? / 3.6,
+    };
+    let started = std::time::Instant::now();
+    let mut progress = progress_on_stderr(started);
     let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
     let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
     if let Some(dir) = &args.vtk {
