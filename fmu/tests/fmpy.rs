@@ -10,56 +10,20 @@
 //! with the reason if it cannot). The FMU is packaged from the corrugation-fmu cdylib cargo
 //! built with this test (`target/release/deps/libcorrugation_fmu.so` under `cargo test`).
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use support::{cdylib, deps_dir, SMALL_CONFIG};
 
 use corrugation::fmi::archive::TempDir;
-use corrugation::fmi::package::{package, CDYLIB_FILE_NAME};
+use corrugation::fmi::package::package;
 use corrugation::fmi::ModelDescription;
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
-
-const SMALL_CONFIG: &str = "\
-[track]
-track_length_m = 2.4
-[rail_mesh]
-fine_length_m = 0.05
-coarse_length_m = 0.15
-[wheelset]
-n_theta = 16
-element_size_m = 0.04
-axle_element_length_m = 0.1
-[solver]
-f_max_hz = 1000.0
-f_extract_hz = 1500.0
-";
 
 /// Normal forces set as start values (N).
 const NORMAL_FORCES: [(&str, f64); 2] =
     [("normalForceHigh", 86_000.0), ("normalForceLow", 70_000.0)];
-
-/// target/<profile>/deps, where this test executable and the cdylib are.
-fn deps_dir() -> PathBuf {
-    std::env::current_exe()
-        .expect("current_exe")
-        .parent()
-        .expect("the test executable has a directory")
-        .to_path_buf()
-}
-
-fn cdylib() -> PathBuf {
-    let deps = deps_dir();
-    let candidates = [
-        deps.join(CDYLIB_FILE_NAME),
-        deps.parent()
-            .map(|p| p.join(CDYLIB_FILE_NAME))
-            .unwrap_or_default(),
-    ];
-    candidates
-        .iter()
-        .find(|p| p.is_file())
-        .cloned()
-        .unwrap_or_else(|| panic!("the corrugation-fmu cdylib is in none of {candidates:?}"))
-}
 
 fn run(command: &mut Command) -> Result<String, String> {
     let shown = format!("{command:?}");

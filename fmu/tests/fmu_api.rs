@@ -10,29 +10,17 @@
 //! tests take a process-wide lock so that the memory measurement of the instantiate/free
 //! cycles sees no other test's allocations.
 
+mod support;
+
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, OnceLock};
+use support::SMALL_CONFIG;
 
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport};
 use corrugation_fmu::fmi2::*;
 use corrugation_fmu::variables::{default_operating_point, variable_by_name, variables, K_MODES};
 use corrugation_fmu::{documentation_html, model_description_xml, variables_markdown, GUID};
-
-/// The small configuration of the tests (a few seconds per model solve).
-const SMALL_CONFIG: &str = "[track]
-track_length_m = 2.4
-[rail_mesh]
-fine_length_m = 0.05
-coarse_length_m = 0.15
-[wheelset]
-n_theta = 16
-element_size_m = 0.04
-axle_element_length_m = 0.1
-[solver]
-f_max_hz = 1000.0
-f_extract_hz = 1500.0
-";
 
 fn serial() -> MutexGuard<'static, ()> {
     static LOCK: Mutex<()> = Mutex::new(());

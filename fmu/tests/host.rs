@@ -13,60 +13,17 @@
 //! And the host's errors: a library lacking an FMI function, a wrong platform folder, a
 //! malformed or incomplete modelDescription.xml, a library that is not ours for packaging.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
+use support::{cdylib, workspace_root, SMALL_CONFIG};
 
 use corrugation::fmi::archive::{read_entries, write_zip, TempDir};
-use corrugation::fmi::package::{package, CDYLIB_FILE_NAME};
+use corrugation::fmi::package::package;
 use corrugation::fmi::{Causality, FmiError, Fmu, InstantiateOptions, Status, Value, VariableType};
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
-
-/// The small configuration of the FMU tests (a few seconds per full solve).
-const SMALL_CONFIG: &str = "\
-[track]
-track_length_m = 2.4
-[rail_mesh]
-fine_length_m = 0.05
-coarse_length_m = 0.15
-[wheelset]
-n_theta = 16
-element_size_m = 0.04
-axle_element_length_m = 0.1
-[solver]
-f_max_hz = 1000.0
-f_extract_hz = 1500.0
-";
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("fmu/ has a parent")
-        .to_path_buf()
-}
-
-/// The corrugation-fmu cdylib cargo built with this test: in the test executable's directory
-/// (target/<profile>/deps/) or its parent (target/<profile>/).
-fn cdylib() -> PathBuf {
-    let exe = std::env::current_exe().expect("current_exe");
-    let deps = exe.parent().expect("the test executable has a directory");
-    let candidates = [
-        deps.join(CDYLIB_FILE_NAME),
-        deps.parent()
-            .map(|p| p.join(CDYLIB_FILE_NAME))
-            .unwrap_or_default(),
-    ];
-    candidates
-        .iter()
-        .find(|p| p.is_file())
-        .cloned()
-        .unwrap_or_else(|| {
-            panic!(
-                "the corrugation-fmu cdylib is in none of {candidates:?}: cargo builds it for \
-                 this crate's integration tests (crate-type cdylib)"
-            )
-        })
-}
 
 /// Our FMU, packaged once per test process.
 fn packaged() -> &'static Path {

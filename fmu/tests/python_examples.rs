@@ -11,30 +11,17 @@
 //! The FMU is packaged into a temporary directory from the corrugation-fmu cdylib cargo
 //! built with this test (`target/release/deps/libcorrugation_fmu.so` under `cargo test`).
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
+use support::{cdylib, deps_dir, workspace_root, SMALL_CONFIG};
 
 use corrugation::fmi::archive::{read_entries, TempDir};
-use corrugation::fmi::package::{package, CDYLIB_FILE_NAME};
+use corrugation::fmi::package::package;
 use corrugation::fmi::ModelDescription;
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
-
-/// The small configuration of the FMU tests (a few seconds per model build).
-const SMALL_CONFIG: &str = "\
-[track]
-track_length_m = 2.4
-[rail_mesh]
-fine_length_m = 0.05
-coarse_length_m = 0.15
-[wheelset]
-n_theta = 16
-element_size_m = 0.04
-axle_element_length_m = 0.1
-[solver]
-f_max_hz = 1000.0
-f_extract_hz = 1500.0
-";
 
 /// The `--quick` grid of the scripts, in their canonical row order (α outer, μ inner).
 const QUICK_POINTS: [(f64, f64); 4] = [(0.0, 0.3), (0.0, 0.5), (60.0, 0.3), (60.0, 0.5)];
@@ -42,44 +29,6 @@ const QUICK_POINTS: [(f64, f64); 4] = [(0.0, 0.3), (0.0, 0.5), (60.0, 0.3), (60.
 /// The CSV header the scripts write.
 const HEADER: &str = "point,mu,tractionAngleHigh,tractionAngleLow,nUnstable,nModes,\
 minDampingRatio,frequencyAtMin,wavelengthAtMin,lowRailShareAtMin,highRailShareAtMin";
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("fmu/ has a parent")
-        .to_path_buf()
-}
-
-/// The directory of this test executable (target/<profile>/deps/).
-fn deps_dir() -> PathBuf {
-    std::env::current_exe()
-        .expect("current_exe")
-        .parent()
-        .expect("the test executable has a directory")
-        .to_path_buf()
-}
-
-/// The corrugation-fmu cdylib cargo built with this test: in the test executable's directory
-/// (target/<profile>/deps/) or its parent (target/<profile>/). (The helper of host.rs.)
-fn cdylib() -> PathBuf {
-    let deps = deps_dir();
-    let candidates = [
-        deps.join(CDYLIB_FILE_NAME),
-        deps.parent()
-            .map(|p| p.join(CDYLIB_FILE_NAME))
-            .unwrap_or_default(),
-    ];
-    candidates
-        .iter()
-        .find(|p| p.is_file())
-        .cloned()
-        .unwrap_or_else(|| {
-            panic!(
-                "the corrugation-fmu cdylib is in none of {candidates:?}: cargo builds it for \
-                 this crate's integration tests (crate-type cdylib)"
-            )
-        })
-}
 
 fn shown(command: &Command, output: &Output) -> String {
     format!(

@@ -9,46 +9,16 @@
 //! them ([`RunArgs::parse_from`]) and the command's own [`report`] is called, so nothing but
 //! `main` is left out.
 
+mod support;
+
 use std::path::{Path, PathBuf};
+use support::{cdylib, SMALL_CONFIG};
 
 use corrugation::cli::run::{report, text, RunArgs};
 use corrugation::fmi::archive::TempDir;
-use corrugation::fmi::package::{package, CDYLIB_FILE_NAME};
+use corrugation::fmi::package::package;
 use corrugation::run::{analyse_with_fmu, FmuRequest, Route};
 use corrugation::stability::{OperatingPoint, StabilityConfig};
-
-const SMALL_CONFIG: &str = "\
-[track]
-track_length_m = 2.4
-[rail_mesh]
-fine_length_m = 0.05
-coarse_length_m = 0.15
-[wheelset]
-n_theta = 16
-element_size_m = 0.04
-axle_element_length_m = 0.1
-[solver]
-f_max_hz = 1000.0
-f_extract_hz = 1500.0
-";
-
-/// The corrugation-fmu cdylib cargo built for this test (target/<profile>/deps/, or
-/// target/<profile>/ after a `cargo build`).
-fn cdylib() -> PathBuf {
-    let exe = std::env::current_exe().expect("current_exe");
-    let deps = exe.parent().expect("the test executable has a directory");
-    let candidates = [
-        deps.join(CDYLIB_FILE_NAME),
-        deps.parent()
-            .map(|p| p.join(CDYLIB_FILE_NAME))
-            .unwrap_or_default(),
-    ];
-    candidates
-        .iter()
-        .find(|p| p.is_file())
-        .cloned()
-        .unwrap_or_else(|| panic!("the corrugation-fmu cdylib is in none of {candidates:?}"))
-}
 
 fn close(a: f64, b: f64, what: &str) {
     assert!(
