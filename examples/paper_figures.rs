@@ -51,7 +51,11 @@ fn dominant(r: &corrugation::stability::ModeReport) -> String {
         format!(
             "{name} {:.0} %, low rail {:.0} %",
             share * 100.0,
-            r.shares.low_rail * 100.0
+            r.component_shares
+                .get("low rail")
+                .copied()
+                .unwrap_or_default()
+                * 100.0
         )
     }
 }

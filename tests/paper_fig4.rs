@@ -30,7 +30,7 @@ fn fig4_gives_a_low_wheel_instability_between_400_and_600_hz() {
             m.frequency_hz,
             m.damping_ratio,
             share(m, "low wheel"),
-            m.shares.low_rail,
+            m.shares.unwrap().low_rail,
             share(m, "high wheel")
         );
     }
@@ -40,7 +40,7 @@ fn fig4_gives_a_low_wheel_instability_between_400_and_600_hz() {
     // and its wheel). The high wheel takes no part, as in the paper.
     assert!(share(mode, "low wheel") > 0.9);
     assert!(share(mode, "high wheel") < 0.01);
-    assert!(mode.shares.low_rail < 0.01);
+    assert!(mode.shares.unwrap().low_rail < 0.01);
     assert!(mode.damping_ratio < -1e-4 && mode.damping_ratio > -0.01);
 }
 
@@ -62,12 +62,12 @@ fn reversing_the_web_dish_gives_the_papers_low_rail_and_wheel_mode() {
         strongest.frequency_hz,
         strongest.damping_ratio,
         share(strongest, "low wheel"),
-        strongest.shares.low_rail
+        strongest.shares.unwrap().low_rail
     );
     // The paper's character: ξ of a few per cent, the low wheel with a tenth of the energy in
     // the low rail, nothing in the high rail.
     assert!(strongest.damping_ratio < -0.01);
     assert!(share(strongest, "low wheel") > 0.5);
-    assert!(strongest.shares.low_rail > 0.03);
-    assert!(strongest.shares.high_rail < 0.01);
+    assert!(strongest.shares.unwrap().low_rail > 0.03);
+    assert!(strongest.shares.unwrap().high_rail < 0.01);
 }

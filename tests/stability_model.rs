@@ -105,13 +105,14 @@ fn swapping_high_and_low_contacts_mirrors_the_shares() {
             .count()
             == 1;
         if distinct {
+            let (x, y) = (x.shares.unwrap(), y.shares.unwrap());
             assert!(
-                (x.shares.high_rail - y.shares.low_rail).abs() < 1e-4,
+                (x.high_rail - y.low_rail).abs() < 1e-4,
                 "high-rail share {} vs mirrored low-rail share {}",
-                x.shares.high_rail,
-                y.shares.low_rail
+                x.high_rail,
+                y.low_rail
             );
-            assert!((x.shares.wheelset - y.shares.wheelset).abs() < 1e-4);
+            assert!((x.wheelset - y.wheelset).abs() < 1e-4);
         }
     }
 }

@@ -22,7 +22,9 @@ use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport};
+use corrugation::stability::{
+    OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
+};
 
 use crate::variables::{
     default_config, default_operating_point, fidelity_code, fidelity_from_code, variable,
@@ -318,7 +320,8 @@ impl Model {
             self.prepared = Some(PreparedAnalysis::new(config, op, &mut progress)?);
         }
         let prepared = self.prepared.as_ref().expect("prepared above");
-        let report = prepared.analyse(config.mu, op)?;
+        // The outputs carry shares of the unstable and the least-damped modes only.
+        let report = prepared.analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)?;
         self.write_outputs(&report);
         events(&format!(
             "analysis done in {:.2} s: {} unstable of {} modes, min ξ {:.3e} at {:.1} Hz",

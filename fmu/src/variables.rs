@@ -169,8 +169,9 @@ impl ModeField {
         match self {
             ModeField::Frequency => mode.frequency_hz,
             ModeField::DampingRatio => mode.damping_ratio,
-            ModeField::LowRailShare => mode.shares.low_rail,
-            ModeField::HighRailShare => mode.shares.high_rail,
+            // mode[k] slots hold unstable modes, which always carry their shares (ShareScope).
+            ModeField::LowRailShare => mode.shares.map_or(0.0, |s| s.low_rail),
+            ModeField::HighRailShare => mode.shares.map_or(0.0, |s| s.high_rail),
         }
     }
 }

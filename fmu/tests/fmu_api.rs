@@ -17,7 +17,9 @@ use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use support::SMALL_CONFIG;
 
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport};
+use corrugation::stability::{
+    OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
+};
 use corrugation_fmu::fmi2::*;
 use corrugation_fmu::variables::{default_operating_point, variable_by_name, variables, K_MODES};
 use corrugation_fmu::{documentation_html, model_description_xml, variables_markdown, GUID};
@@ -271,8 +273,8 @@ impl Outputs {
                         [
                             m.frequency_hz,
                             m.damping_ratio,
-                            m.shares.low_rail,
-                            m.shares.high_rail,
+                            m.shares.unwrap().low_rail,
+                            m.shares.unwrap().high_rail,
                         ]
                     })
                 })
@@ -538,12 +540,13 @@ fn three_steps_match_the_library_and_reuse_the_prepared_modes() {
         .iter()
         .any(|e| e.contains("unchanged")));
     fmu.outputs().assert_matches(&initial, "initialisation");
-    // The solver's doubts reach the log as fmi2Warning lines.
+    // The solver's doubts reach the log as fmi2Warning lines (those of the analysis a step
+    // makes: shares, and so eigenvectors, of the unstable and least-damped modes only).
     let (config, prepared) = reference();
     let doubts = prepared
         .lock()
         .unwrap()
-        .analyse(config.mu, &op)
+        .analyse_with(config.mu, &op, ShareScope::UnstableAndLeastDamped)
         .unwrap()
         .warnings;
     for doubt in &doubts {

@@ -368,12 +368,12 @@ pub fn text(r: &RunReport) -> String {
                 m.frequency_hz,
                 m.damping_ratio,
                 m.wavelength_m * 1e3,
-                m.shares.low_rail,
-                m.shares.high_rail,
+                share("low rail"),
+                share("high rail"),
                 share("high wheel"),
                 share("low wheel"),
                 share("axle"),
-                m.shares.sleepers
+                share("sleepers")
             );
         }
     } else {
@@ -467,10 +467,10 @@ pub fn modes_csv(r: &RunReport) -> String {
                     m.damping_ratio,
                     m.unstable,
                     m.wavelength_m,
-                    m.shares.wheelset,
-                    m.shares.high_rail,
-                    m.shares.low_rail,
-                    m.shares.sleepers,
+                    opt(m.shares.map(|s| s.wheelset)),
+                    opt(m.shares.map(|s| s.high_rail)),
+                    opt(m.shares.map(|s| s.low_rail)),
+                    opt(m.shares.map(|s| s.sleepers)),
                     share("high wheel"),
                     share("low wheel"),
                     share("axle"),

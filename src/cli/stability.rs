@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use crate::stability::vtk::mode_shape_vtk;
 use crate::stability::{
-    Fidelity, OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport, WheelInput,
+    Fidelity, OperatingPoint, PreparedAnalysis, Shares, StabilityConfig, StabilityReport,
+    WheelInput,
 };
 use clap::Args;
 
@@ -234,16 +235,17 @@ pub fn table(r: &StabilityReport) -> String {
         "f Hz", "ξ", "", "wheelset", "high rail", "low rail", "sleepers", "λ_c mm"
     );
     for m in &r.modes {
+        let share = |pick: fn(&Shares) -> f64| m.shares.as_ref().map_or(f64::NAN, pick);
         let _ = writeln!(
             out,
             "  {:>9.2} {:>10.5} {:>5} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>8.1}",
             m.frequency_hz,
             m.damping_ratio,
             if m.unstable { "UNST" } else { "" },
-            m.shares.wheelset,
-            m.shares.high_rail,
-            m.shares.low_rail,
-            m.shares.sleepers,
+            share(|s| s.wheelset),
+            share(|s| s.high_rail),
+            share(|s| s.low_rail),
+            share(|s| s.sleepers),
             m.wavelength_m * 1e3
         );
     }

@@ -104,6 +104,98 @@ pub fn projected_modes(
     Ok(result)
 }
 
+/// The scaled companion matrix of (M, C, K), and the factorised M that maps force vectors
+/// into its state space.
+pub struct Companion {
+    /// A = [0, ω_s I; −M⁻¹K/ω_s, −M⁻¹C] (2N × 2N).
+    pub matrix: Mat<f64>,
+    /// The scale ω_s = √‖M⁻¹K‖_max (rad/s).
+    pub omega_s: f64,
+    mass_lu: faer::linalg::solvers::PartialPivLu<f64>,
+}
+
+impl std::fmt::Debug for Companion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Companion")
+            .field("order", &self.matrix.nrows())
+            .field("omega_s", &self.omega_s)
+            .finish()
+    }
+}
+
+impl Companion {
+    /// Checks the sizes and M > 0, and forms A.
+    pub fn new(
+        m: MatRef<'_, f64>,
+        c: MatRef<'_, f64>,
+        k: MatRef<'_, f64>,
+    ) -> Result<Companion, EigenError> {
+        let n = m.nrows();
+        if [m.ncols(), c.nrows(), c.ncols(), k.nrows(), k.ncols()]
+            .iter()
+            .any(|&d| d != n)
+        {
+            return Err(EigenError::Input(
+                "M, C and K must be square and of one size".into(),
+            ));
+        }
+        if m.llt(faer::Side::Lower).is_err() {
+            return Err(EigenError::Input(
+                "the (reduced) mass matrix is not positive definite".into(),
+            ));
+        }
+        let mass_lu = m.partial_piv_lu();
+        let m_inv_k = mass_lu.solve(k);
+        let m_inv_c = mass_lu.solve(c);
+        // Scaled state z = [ω_s q; q̇]: A = [0, ω_s I; −M⁻¹K/ω_s, −M⁻¹C]. With ω_s ≈ √‖M⁻¹K‖ the
+        // two off-diagonal blocks have one size and ‖A‖ ≈ ω_max instead of ω_max², so the
+        // backward error of the dense solve, ε‖A‖, stays small next to the low eigenvalues.
+        let omega_s = m_inv_k.norm_max().sqrt().max(f64::MIN_POSITIVE);
+        let matrix = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => 0.0,
+            (true, false) => omega_s * f64::from(u8::from(j - n == i)),
+            (false, true) => -m_inv_k[(i - n, j)] / omega_s,
+            (false, false) => -m_inv_c[(i - n, j - n)],
+        });
+        if matrix
+            .as_ref()
+            .col_iter()
+            .any(|col| col.iter().any(|x| !x.is_finite()))
+        {
+            return Err(EigenError::Input(
+                "the companion matrix has non-finite entries".into(),
+            ));
+        }
+        Ok(Companion {
+            matrix,
+            omega_s,
+            mass_lu,
+        })
+    }
+
+    /// N, the number of coordinates (A is 2N × 2N).
+    pub fn coordinates(&self) -> usize {
+        self.matrix.nrows() / 2
+    }
+
+    /// The state-space column [0; −M⁻¹f/ω_s] of a stiffness term: K += c f gᵀ changes the
+    /// lower-left block −M⁻¹K/ω_s of A, i.e. A += U Wᵀ with c times this column in U and
+    /// [g; 0] in W.
+    pub fn stiffness_column(&self, f: &[f64]) -> Vec<f64> {
+        let n = self.coordinates();
+        let solved = self.mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| f[i]));
+        (0..2 * n)
+            .map(|i| {
+                if i < n {
+                    0.0
+                } else {
+                    -solved[(i - n, 0)] / self.omega_s
+                }
+            })
+            .collect()
+    }
+}
+
 /// Solves the companion problem of (M, C, K) densely; mode shapes are the coordinates.
 pub fn companion_modes(
     m: MatRef<'_, f64>,
@@ -111,59 +203,20 @@ pub fn companion_modes(
     k: MatRef<'_, f64>,
 ) -> Result<ComplexModes, EigenError> {
     let n = m.nrows();
-    if [m.ncols(), c.nrows(), c.ncols(), k.nrows(), k.ncols()]
-        .iter()
-        .any(|&d| d != n)
-    {
-        return Err(EigenError::Input(
-            "M, C and K must be square and of one size".into(),
-        ));
-    }
-    if m.llt(faer::Side::Lower).is_err() {
-        return Err(EigenError::Input(
-            "the (reduced) mass matrix is not positive definite".into(),
-        ));
-    }
-    let lu = m.partial_piv_lu();
-    let m_inv_k = lu.solve(k);
-    let m_inv_c = lu.solve(c);
-    // Scaled state z = [ω_s q; q̇]: A = [0, ω_s I; −M⁻¹K/ω_s, −M⁻¹C]. With ω_s ≈ √‖M⁻¹K‖ the
-    // two off-diagonal blocks have one size and ‖A‖ ≈ ω_max instead of ω_max², so the backward
-    // error of the dense solve, ε‖A‖, stays small next to the low eigenvalues.
-    let omega_s = m_inv_k.norm_max().sqrt().max(f64::MIN_POSITIVE);
-    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => omega_s * f64::from(u8::from(j - n == i)),
-        (false, true) => -m_inv_k[(i - n, j)] / omega_s,
-        (false, false) => -m_inv_c[(i - n, j - n)],
-    });
-    if a.as_ref()
-        .col_iter()
-        .any(|col| col.iter().any(|x| !x.is_finite()))
-    {
-        return Err(EigenError::Input(
-            "the companion matrix has non-finite entries".into(),
-        ));
-    }
+    let companion = Companion::new(m, c, k)?;
+    let a = &companion.matrix;
     let (s, u) = real_eigen(nalgebra::DMatrix::<f64>::from_fn(2 * n, 2 * n, |i, j| {
         a[(i, j)]
     }))?;
-    let scale = s.iter().map(|x| x.norm()).fold(0.0, f64::max);
     let worst_residual = check_eigenpairs(a.as_ref(), &s, &u)?;
+    let scale = s.iter().map(|x| x.norm()).fold(0.0, f64::max);
     let mut modes = Vec::new();
     let mut real_eigenvalues = Vec::new();
     for (i, &lambda) in s.iter().enumerate() {
-        if lambda.im.abs() <= 1e-10 * scale {
+        if is_real(lambda, scale) {
             real_eigenvalues.push(lambda.re);
         } else if lambda.im > 0.0 {
-            let coordinates: Vec<c64> = u[i][..n].to_vec();
-            modes.push(ComplexMode {
-                eigenvalue: lambda,
-                frequency_hz: lambda.im / (2.0 * std::f64::consts::PI),
-                damping_ratio: -2.0 * lambda.re / lambda.im,
-                shape: normalised(coordinates.clone()),
-                coordinates,
-            });
+            modes.push(oscillatory_mode(lambda, u[i][..n].to_vec()));
         }
     }
     modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
@@ -174,6 +227,23 @@ pub fn companion_modes(
         reduced_size: n,
         worst_residual,
     })
+}
+
+/// Whether an eigenvalue counts as real (an overdamped motion or a divergence): |Im λ| at
+/// most 1e−10 of the spectral radius `scale`.
+pub fn is_real(lambda: c64, scale: f64) -> bool {
+    lambda.im.abs() <= 1e-10 * scale
+}
+
+/// The mode of eigenvalue λ (Im λ > 0) with displacement part `coordinates`.
+pub fn oscillatory_mode(lambda: c64, coordinates: Vec<c64>) -> ComplexMode {
+    ComplexMode {
+        eigenvalue: lambda,
+        frequency_hz: lambda.im / (2.0 * std::f64::consts::PI),
+        damping_ratio: -2.0 * lambda.re / lambda.im,
+        shape: normalised(coordinates.clone()),
+        coordinates,
+    }
 }
 
 /// Self-check of the dense solve: returns the worst relative residual ‖A z − λ z‖/(‖A‖‖z‖)

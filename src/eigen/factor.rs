@@ -130,8 +130,37 @@ impl<'a> PencilAnalysis<'a> {
 
 impl ShiftedFactor<'_> {
     /// Solves (K − σM) x = b in place for the columns of `rhs`.
+    ///
+    /// The triangular solves are memory-bound (every column reads the whole factor), and
+    /// faer's parallel supernodal solve was slower than its sequential one on our factors
+    /// (bench_real_modes, 22k-DOF model: 42 ms vs 31 ms for 8 columns). So the columns are
+    /// split into one chunk per thread and each chunk is solved sequentially: the threads
+    /// share the factor's memory traffic, and a chunk of c columns reads the factor once.
     pub fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
-        let par = Par::rayon(0);
+        let threads = rayon::current_num_threads().max(1);
+        let columns = rhs.ncols();
+        if columns < 2 * SOLVE_CHUNK_MIN || threads == 1 {
+            self.solve_sequential(rhs);
+            return;
+        }
+        let chunks = threads.min(columns / SOLVE_CHUNK_MIN);
+        let width = columns.div_ceil(chunks);
+        let mut parts = Vec::new();
+        let mut rest = rhs;
+        while rest.ncols() > width {
+            let (head, tail) = rest.split_at_col_mut(width);
+            parts.push(head);
+            rest = tail;
+        }
+        parts.push(rest);
+        use rayon::prelude::*;
+        parts
+            .into_par_iter()
+            .for_each(|part| self.solve_sequential(part));
+    }
+
+    fn solve_sequential(&self, rhs: MatMut<'_, f64>) {
+        let par = Par::Seq;
         let mut mem = MemBuffer::new(
             self.symbolic
                 .solve_in_place_scratch::<f64>(rhs.ncols(), par),
@@ -150,6 +179,9 @@ impl ShiftedFactor<'_> {
         self.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
     }
 }
+
+/// Fewest columns per thread in [`ShiftedFactor::solve_in_place`].
+const SOLVE_CHUNK_MIN: usize = 4;
 
 /// The diagonal D of an LDLᵀ factor, in factor order.
 fn pivots(symbolic: &SymbolicCholesky<usize>, values: &[f64]) -> Vec<f64> {

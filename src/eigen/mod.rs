@@ -6,9 +6,12 @@
 pub mod complex_modes;
 pub mod dense;
 pub mod factor;
+pub mod low_rank_update;
+pub mod matrix_market;
 pub mod mode_cache;
 pub mod real_modes;
 pub mod real_schur;
+mod secular;
 pub mod sparse_ops;
 pub mod synthesis;
 

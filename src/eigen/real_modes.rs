@@ -1,14 +1,17 @@
-//! Real modes K φ = ω² M φ of every eigenvalue in [0, ω_max²] by shift-invert Lanczos with
-//! locking, several shifts, and a Sturm-sequence proof that none was missed.
+//! Real modes K φ = ω² M φ of every eigenvalue in [0, ω_max²] by block shift-invert Lanczos
+//! with locking, several shifts, and a Sturm-sequence proof that none was missed.
 //!
 //! At a shift σ the operator A = (K − σM)⁻¹ M is self-adjoint in the M inner product; its
 //! eigenvalues θ = 1/(λ − σ) are largest for λ nearest σ, so Lanczos (with full
 //! M-reorthogonalisation, done twice: "twice is enough", Parlett, *The Symmetric Eigenvalue
-//! Problem*, §6.9) finds the eigenvalues nearest the shift first. A Ritz pair (θ, Q s) of the
-//! tridiagonal T_j has the residual ‖A x − θ x‖_M = |β_j s_j| (Parlett §13.2); converged pairs
-//! are locked and deflated from later Krylov spaces. Shifts move up the interval as eigenvalues
-//! are found (Ericsson & Ruhe 1980, *Math. Comp.* 35; Grimes, Lewis & Simon 1994). The first
-//! shift is negative, so rigid-body (zero) modes are found like any other.
+//! Problem*, §6.9) finds the eigenvalues nearest the shift first. The Krylov space is built in
+//! blocks of [`RealModeSettings::block_size`] vectors ([`lanczos`]): the solves of a block
+//! share one pass over the factor, and the reorthogonalisation is matrix–matrix products. A
+//! Ritz pair (θ, Q s) of the block-tridiagonal T_J has the residual ‖A x − θ x‖_M = ‖B_J s_J‖
+//! (Parlett §13.2 for one vector); converged pairs are locked and deflated from later Krylov
+//! spaces. Shifts move up the interval as eigenvalues are found (Ericsson & Ruhe 1980,
+//! *Math. Comp.* 35; Grimes, Lewis & Simon 1994). The first shift is negative, so rigid-body
+//! (zero) modes are found like any other.
 //!
 //! Proof of completeness: the LDLᵀ of K − σM at the first (negative) shift and at ω_max² gives,
 //! by Sylvester's law of inertia, the exact number of eigenvalues in [σ₀, ω_max²); the solve
@@ -17,16 +20,17 @@
 
 use std::time::Instant;
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatMut, MatRef, Par};
-use rand::{RngExt, SeedableRng};
+use faer::Mat;
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::dense::symmetric_eigen;
 use super::factor::{PencilAnalysis, ShiftedFactor};
-use super::sparse_ops::{dot, matvec, norm};
+use super::sparse_ops::{dot, norm};
 use super::EigenError;
 use crate::fe::SystemMatrices;
+use lanczos::{lanczos_run, MBasis, RunLimits};
+
+mod lanczos;
 
 /// Settings of the real-mode extraction.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -40,8 +44,10 @@ pub struct RealModeSettings {
     pub residual_tolerance: f64,
     /// Modes sought per shift before the shift moves on.
     pub modes_per_shift: usize,
-    /// Largest Lanczos basis per shift.
+    /// Largest Lanczos basis per shift (vectors).
     pub max_lanczos_steps: usize,
+    /// Vectors per Lanczos block: the solves of a block share one pass over the factor.
+    pub block_size: usize,
     /// Seed of the random start vectors (results are reproducible).
     pub seed: u64,
 }
@@ -53,7 +59,8 @@ impl Default for RealModeSettings {
             ritz_tolerance: 1e-11,
             residual_tolerance: 1e-8,
             modes_per_shift: 40,
-            max_lanczos_steps: 160,
+            max_lanczos_steps: 320,
+            block_size: 8,
             seed: 20261214,
         }
     }
@@ -127,67 +134,6 @@ impl RealModes {
     }
 }
 
-/// Vectors kept together with their mass products.
-struct MBasis {
-    n: usize,
-    vectors: Vec<f64>,
-    mass_vectors: Vec<f64>,
-}
-
-impl MBasis {
-    fn new(n: usize) -> Self {
-        MBasis {
-            n,
-            vectors: Vec::new(),
-            mass_vectors: Vec::new(),
-        }
-    }
-
-    fn len(&self) -> usize {
-        self.vectors.len() / self.n.max(1)
-    }
-
-    fn push(&mut self, v: &[f64], mv: &[f64]) {
-        self.vectors.extend_from_slice(v);
-        self.mass_vectors.extend_from_slice(mv);
-    }
-
-    fn vector(&self, i: usize) -> &[f64] {
-        &self.vectors[i * self.n..(i + 1) * self.n]
-    }
-
-    /// One classical Gram–Schmidt pass in the M inner product, as two matrix–vector
-    /// products: c = (MQ)ᵀ w, w ← w − Q c; returns c. Called twice per step (CGS2, "twice is
-    /// enough": Giraud, Langou & Rozložník 2005).
-    fn orthogonalise(&self, w: &mut [f64]) -> Vec<f64> {
-        let k = self.len();
-        if k == 0 {
-            return Vec::new();
-        }
-        let n = self.n;
-        let q = MatRef::from_column_major_slice(&self.vectors, n, k);
-        let mq = MatRef::from_column_major_slice(&self.mass_vectors, n, k);
-        let mut c = Mat::<f64>::zeros(k, 1);
-        matmul(
-            c.as_mut(),
-            Accum::Replace,
-            mq.transpose(),
-            MatRef::from_column_major_slice(w, n, 1),
-            1.0,
-            Par::rayon(0),
-        );
-        matmul(
-            MatMut::from_column_major_slice_mut(w, n, 1),
-            Accum::Add,
-            q,
-            c.as_ref(),
-            -1.0,
-            Par::rayon(0),
-        );
-        (0..k).map(|i| c[(i, 0)]).collect()
-    }
-}
-
 /// All real modes with f ≤ `settings.max_frequency_hz`.
 pub fn real_modes(
     system: &SystemMatrices,
@@ -258,9 +204,16 @@ pub fn real_modes_with_progress(
             .negative_pivots
             .saturating_sub(locked_values.iter().filter(|&&l| l < current.shift).count());
         let want = remaining.min(settings.modes_per_shift.max(below_shift));
-        let run = lanczos_run(
-            system, &current, &locked, want, max_steps, settings, lower, upper, &mut rng,
-        )?;
+        let limits = RunLimits {
+            want,
+            max_steps,
+            block_size: settings.block_size,
+            ritz_tolerance: settings.ritz_tolerance,
+            residual_tolerance: settings.residual_tolerance,
+            lower,
+            upper,
+        };
+        let run = lanczos_run(system, &current, &locked, &limits, &mut rng)?;
         shifts.push(ShiftRecord {
             shift: current.shift,
             eigenvalues_below: current.negative_pivots,
@@ -273,15 +226,9 @@ pub fn real_modes_with_progress(
             expected,
             elapsed_seconds: start.elapsed().as_secs_f64(),
         });
-        for ((value, vector), residual) in
-            run.values.into_iter().zip(run.vectors).zip(run.residuals)
-        {
-            let mut mv = vec![0.0; vector.len()];
-            matvec(&system.mass, &vector, &mut mv);
-            locked.push(&vector, &mv);
-            locked_values.push(value);
-            residuals.push(residual);
-        }
+        locked.push(run.vectors.as_ref(), run.mass_vectors.as_ref());
+        locked_values.extend(run.values);
+        residuals.extend(run.residuals);
         if locked_values.len() > expected {
             return Err(EigenError::SturmMismatch {
                 expected,
@@ -329,13 +276,10 @@ pub fn real_modes_with_progress(
     }
     let mut order: Vec<usize> = (0..locked_values.len()).collect();
     order.sort_by(|&a, &b| locked_values[a].total_cmp(&locked_values[b]));
-    let n = system.size();
-    let mut shapes = Mat::<f64>::zeros(n, order.len());
-    for (col, &k) in order.iter().enumerate() {
-        for i in 0..n {
-            shapes[(i, col)] = locked.vector(k)[i];
-        }
-    }
+    let vectors = locked.matrix();
+    let shapes = Mat::<f64>::from_fn(system.size(), order.len(), |i, col| {
+        vectors[(i, order[col])]
+    });
     Ok(RealModes {
         eigenvalues: order.iter().map(|&k| locked_values[k]).collect(),
         residuals: order.iter().map(|&k| residuals[k]).collect(),
@@ -359,9 +303,13 @@ fn validate(system: &SystemMatrices, settings: &RealModeSettings) -> Result<(), 
             max_frequency_hz: settings.max_frequency_hz,
         });
     }
-    if settings.modes_per_shift == 0 || settings.max_lanczos_steps < 2 {
+    if settings.modes_per_shift == 0
+        || settings.max_lanczos_steps < 2
+        || settings.block_size == 0
+        || settings.block_size > settings.max_lanczos_steps
+    {
         return Err(EigenError::Input(
-            "modes_per_shift must be ≥ 1 and max_lanczos_steps ≥ 2".into(),
+            "modes_per_shift must be ≥ 1, max_lanczos_steps ≥ 2 and 1 ≤ block_size ≤ max_lanczos_steps".into(),
         ));
     }
     let mass = &system.mass;
@@ -437,209 +385,27 @@ fn next_shift(current: f64, found: &[f64], upper: f64) -> f64 {
     .min(upper)
 }
 
-struct LanczosRun {
-    values: Vec<f64>,
-    vectors: Vec<Vec<f64>>,
-    residuals: Vec<f64>,
-    steps: usize,
-}
-
-/// One Lanczos run at the shift of `factor`, deflated against `locked`. Returns the converged
-/// modes in [lower, upper) whose true residual passes.
-#[allow(clippy::too_many_arguments)]
-fn lanczos_run(
-    system: &SystemMatrices,
-    factor: &ShiftedFactor<'_>,
-    locked: &MBasis,
-    want: usize,
-    max_steps: usize,
-    settings: &RealModeSettings,
-    lower: f64,
-    upper: f64,
-    rng: &mut ChaCha8Rng,
-) -> Result<LanczosRun, EigenError> {
-    let n = system.size();
-    let room = n - locked.len();
-    let max_steps = max_steps.min(room);
-    let mut basis = MBasis::new(n);
-    let mut alpha: Vec<f64> = Vec::new();
-    let mut beta: Vec<f64> = Vec::new();
-    let apply = |x: &[f64]| -> Vec<f64> {
-        let mut w = vec![0.0; n];
-        matvec(&system.mass, x, &mut w);
-        factor.solve_vector(&mut w);
-        w
-    };
-    let mut q = start_vector(n, locked, &basis, &apply, system, rng)?;
-    let mut accepted = LanczosRun {
-        values: Vec::new(),
-        vectors: Vec::new(),
-        residuals: Vec::new(),
-        steps: 0,
-    };
-    loop {
-        let mut mq = vec![0.0; n];
-        matvec(&system.mass, &q, &mut mq);
-        let mut w = {
-            let mut w = vec![0.0; n];
-            w.copy_from_slice(&mq);
-            factor.solve_vector(&mut w);
-            w
-        };
-        basis.push(&q, &mq);
-        let j = basis.len() - 1;
-        let mut a = 0.0;
-        for _pass in 0..2 {
-            locked.orthogonalise(&mut w);
-            a += basis.orthogonalise(&mut w)[j];
-        }
-        alpha.push(a);
-        let mut mw = vec![0.0; n];
-        matvec(&system.mass, &w, &mut mw);
-        let b = dot(&w, &mw).max(0.0).sqrt();
-        let steps = basis.len();
-        let check =
-            steps == max_steps || steps.is_multiple_of(10) || b <= 1e-13 * a.abs().max(1e-300);
-        if check {
-            let converged = ritz_pairs(&alpha, &beta, b, factor.shift, settings.ritz_tolerance);
-            let inside: Vec<&RitzPair> = converged
-                .iter()
-                .filter(|p| p.eigenvalue >= lower && p.eigenvalue < upper)
-                .collect();
-            if inside.len() >= want || steps == max_steps {
-                accepted.steps = steps;
-                for pair in inside {
-                    let vector = combine(&basis, &pair.coefficients);
-                    let (vector, residual) =
-                        normalise_and_check(system, vector, pair.eigenvalue, lower.abs());
-                    if residual <= settings.residual_tolerance {
-                        accepted.values.push(pair.eigenvalue);
-                        accepted.vectors.push(vector);
-                        accepted.residuals.push(residual);
-                    }
-                }
-                return Ok(accepted);
-            }
-        }
-        if b <= 1e-13 * a.abs().max(1e-300) {
-            // Invariant subspace: continue with a fresh vector orthogonal to everything.
-            beta.push(0.0);
-            q = start_vector(n, locked, &basis, &apply, system, rng)?;
-        } else {
-            beta.push(b);
-            q = w.iter().map(|x| x / b).collect();
-        }
-    }
-}
-
-struct RitzPair {
-    eigenvalue: f64,
-    coefficients: Vec<f64>,
-}
-
-/// Converged Ritz pairs of the tridiagonal (alpha, beta) with trailing residual β_j.
-fn ritz_pairs(
-    alpha: &[f64],
-    beta: &[f64],
-    last_beta: f64,
-    shift: f64,
-    tolerance: f64,
-) -> Vec<RitzPair> {
-    let m = alpha.len();
-    let t = nalgebra::DMatrix::<f64>::from_fn(m, m, |i, j| match i.abs_diff(j) {
-        0 => alpha[i],
-        1 => beta[i.min(j)],
-        _ => 0.0,
-    });
-    let (s, u) = symmetric_eigen(t);
-    let scale = s.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    (0..m)
-        .filter_map(|i| {
-            let theta = s[i];
-            let estimate = (last_beta * u[(m - 1, i)]).abs();
-            (theta.abs() > 1e-14 * scale && estimate <= tolerance * theta.abs()).then(|| RitzPair {
-                eigenvalue: shift + 1.0 / theta,
-                coefficients: (0..m).map(|k| u[(k, i)]).collect(),
-            })
-        })
-        .collect()
-}
-
-/// Q s for the basis Q and coefficients s.
-fn combine(basis: &MBasis, coefficients: &[f64]) -> Vec<f64> {
-    let n = basis.n;
-    let mut out = vec![0.0; n];
-    let q = MatRef::from_column_major_slice(&basis.vectors, n, basis.len());
-    let s = MatRef::from_column_major_slice(coefficients, coefficients.len(), 1);
-    matmul(
-        MatMut::from_column_major_slice_mut(&mut out, n, 1),
-        Accum::Replace,
-        q,
-        s,
-        1.0,
-        Par::rayon(0),
-    );
-    out
-}
-
-/// M-normalises `vector` and returns it with ‖Kφ − λMφ‖ / max(‖Kφ‖, s‖Mφ‖). The floor
-/// s‖Mφ‖ (s = |σ₀|, the magnitude of the first shift) makes the residual of a rigid-body mode,
-/// where Kφ ≈ 0, relative to the interval's scale instead of to round-off.
-fn normalise_and_check(
-    system: &SystemMatrices,
-    mut vector: Vec<f64>,
+/// The M-normalisation factor 1/√(φᵀMφ) of `vector` and its relative residual
+/// ‖Kφ − λMφ‖ / max(‖Kφ‖, max(|λ|, s)‖Mφ‖) after normalisation, from `mass_vector` = Mφ and
+/// `stiffness_vector` = Kφ of the unnormalised vector. The floor s‖Mφ‖ (s = |σ₀|, the
+/// magnitude of the first shift) makes the residual of a rigid-body mode, where Kφ ≈ 0,
+/// relative to the interval's scale instead of to round-off.
+fn relative_residual(
+    vector: &[f64],
+    mass_vector: &[f64],
+    stiffness_vector: &[f64],
     eigenvalue: f64,
     scale_floor: f64,
-) -> (Vec<f64>, f64) {
-    let n = vector.len();
-    let mut mv = vec![0.0; n];
-    matvec(&system.mass, &vector, &mut mv);
-    let scale = 1.0 / dot(&vector, &mv).sqrt();
-    vector.iter_mut().for_each(|x| *x *= scale);
-    mv.iter_mut().for_each(|x| *x *= scale);
-    let mut kv = vec![0.0; n];
-    matvec(&system.stiffness, &vector, &mut kv);
-    let reference = norm(&kv).max(eigenvalue.abs().max(scale_floor) * norm(&mv));
-    let r: Vec<f64> = kv
+) -> (f64, f64) {
+    let scale = 1.0 / dot(vector, mass_vector).sqrt();
+    let reference =
+        scale * norm(stiffness_vector).max(eigenvalue.abs().max(scale_floor) * norm(mass_vector));
+    let r = stiffness_vector
         .iter()
-        .zip(&mv)
-        .map(|(k, m)| k - eigenvalue * m)
-        .collect();
-    (
-        vector,
-        if reference > 0.0 {
-            norm(&r) / reference
-        } else {
-            0.0
-        },
-    )
-}
-
-/// A random vector, passed once through the operator (to remove components outside the range
-/// of A), M-orthogonalised against `locked` and `basis` and M-normalised.
-fn start_vector(
-    n: usize,
-    locked: &MBasis,
-    basis: &MBasis,
-    apply: &dyn Fn(&[f64]) -> Vec<f64>,
-    system: &SystemMatrices,
-    rng: &mut ChaCha8Rng,
-) -> Result<Vec<f64>, EigenError> {
-    for _attempt in 0..5 {
-        let random: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
-        let mut v = apply(&random);
-        for _pass in 0..2 {
-            locked.orthogonalise(&mut v);
-            basis.orthogonalise(&mut v);
-        }
-        let mut mv = vec![0.0; n];
-        matvec(&system.mass, &v, &mut mv);
-        let norm_m = dot(&v, &mv).max(0.0).sqrt();
-        if norm_m > 1e-10 * norm(&v).max(1e-300) * norm(&mv).max(1e-300).sqrt() && norm_m > 0.0 {
-            return Ok(v.into_iter().map(|x| x / norm_m).collect());
-        }
-    }
-    Err(EigenError::NotConverged {
-        detail: "could not find a start vector M-orthogonal to the modes already found".into(),
-    })
+        .zip(mass_vector)
+        .map(|(k, m)| (k - eigenvalue * m) * (k - eigenvalue * m))
+        .sum::<f64>()
+        .sqrt()
+        * scale;
+    (scale, if reference > 0.0 { r / reference } else { 0.0 })
 }

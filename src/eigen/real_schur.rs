@@ -86,6 +86,11 @@ fn back_substitute(
         }
     };
     let last = if block.is_some() { k + 1 } else { k };
+    // At a zero pivot (λ repeated on the diagonal of T) the equation is consistent when its
+    // right-hand side is at rounding level: ≤ 1e3 ε ‖T‖ max|y| (|small| = ε‖A‖ = ε‖T‖).
+    let consistent = |b: f64, y: &[c64]| -> bool {
+        b <= 1e3 * small * y.iter().map(|v| v.norm()).fold(0.0, f64::max)
+    };
     let rhs = |y: &[c64], i: usize| -> c64 {
         -(i + 1..=last)
             .map(|j| y[j] * t[(i, j)])
@@ -102,19 +107,40 @@ fn back_substitute(
             let m12 = c64::new(t[(p, r)], 0.0);
             let m21 = c64::new(t[(r, p)], 0.0);
             let m22 = c64::new(t[(r, r)], 0.0) - lambda;
-            let mut det = m11 * m22 - m12 * m21;
-            if det.norm() < small {
-                det = c64::new(small, 0.0);
+            let det = m11 * m22 - m12 * m21;
+            // |det| = |λ₁ − λ||λ₂ − λ| ≈ |λ₁ − λ| · 2|Im λ|: rounding level is ε‖T‖².
+            let tiny_det = small * small / f64::EPSILON;
+            let free = if det.norm() < tiny_det {
+                semisimple_block_solution([[m11, m12], [m21, m22]], [b1, b2], &consistent, &y)
+            } else {
+                None
+            };
+            if let Some([y0, y1]) = free {
+                // λ repeats here and the equations are consistent: a second eigenvector of
+                // a semisimple eigenvalue (the minimum-norm solution on this block).
+                y[p] = y0;
+                y[r] = y1;
+            } else {
+                let det = if det.norm() < tiny_det {
+                    c64::new(tiny_det, 0.0)
+                } else {
+                    det
+                };
+                y[p] = (b1 * m22 - m12 * b2) / det;
+                y[r] = (m11 * b2 - m21 * b1) / det;
             }
-            y[p] = (b1 * m22 - m12 * b2) / det;
-            y[r] = (m11 * b2 - m21 * b1) / det;
             i -= 2;
         } else {
-            let mut pivot = c64::new(t[(r, r)], 0.0) - lambda;
-            if pivot.norm() < small {
-                pivot = c64::new(small, 0.0);
-            }
-            y[r] = rhs(&y, r) / pivot;
+            let pivot = c64::new(t[(r, r)], 0.0) - lambda;
+            let b = rhs(&y, r);
+            y[r] = if pivot.norm() >= small {
+                b / pivot
+            } else if consistent(b.norm(), &y) {
+                // A repeated semisimple eigenvalue: this component is free.
+                c64::new(0.0, 0.0)
+            } else {
+                b / c64::new(small, 0.0)
+            };
             i -= 1;
         }
         // Rescale to avoid overflow when pivots are tiny.
@@ -124,6 +150,30 @@ fn back_substitute(
         }
     }
     y
+}
+
+/// The minimum-norm solution of a singular (rank-one) 2 × 2 block M y = b when the two
+/// equations agree (`consistent` judges the disagreement), None otherwise.
+fn semisimple_block_solution(
+    m: [[c64; 2]; 2],
+    b: [c64; 2],
+    consistent: &dyn Fn(f64, &[c64]) -> bool,
+    y: &[c64],
+) -> Option<[c64; 2]> {
+    let row_norm = |row: &[c64; 2]| row[0].norm_sqr() + row[1].norm_sqr();
+    let (lead, other) = if row_norm(&m[0]) >= row_norm(&m[1]) {
+        (0, 1)
+    } else {
+        (1, 0)
+    };
+    let norm = row_norm(&m[lead]);
+    if norm == 0.0 {
+        return consistent(b[0].norm().max(b[1].norm()), y).then_some([c64::new(0.0, 0.0); 2]);
+    }
+    let scale = b[lead] / norm;
+    let solution = [m[lead][0].conj() * scale, m[lead][1].conj() * scale];
+    let mismatch = m[other][0] * solution[0] + m[other][1] * solution[1] - b[other];
+    consistent(mismatch.norm(), y).then_some(solution)
 }
 
 /// z = Q y, scaled to unit norm.

@@ -101,8 +101,9 @@ impl StabilityOutcome {
                 frequency_hz: m.frequency_hz,
                 damping_ratio: m.damping_ratio,
                 wavelength_m: m.wavelength_m,
-                low_rail_share: m.shares.low_rail,
-                high_rail_share: m.shares.high_rail,
+                // Unstable modes always carry their shares (ShareScope).
+                low_rail_share: m.shares.map_or(0.0, |s| s.low_rail),
+                high_rail_share: m.shares.map_or(0.0, |s| s.high_rail),
             })
             .collect();
         let solver = &report.config.solver;

@@ -14,16 +14,15 @@ use std::time::Instant;
 use faer::{c64, Mat};
 use serde::Serialize;
 
-use super::config::{RealModeMethod, StabilityConfig};
+use super::complex_solve::{BandMode, ComplexSolver, FrictionTerm, ReducedSystem};
+use super::config::{ComplexModeMethod, RealModeMethod, StabilityConfig};
 use super::contact::{creep_direction, WheelContact};
 use super::model::{build_stability_model, NormalForceSource, StabilityModel};
 use super::operating_point::{OperatingPoint, WheelInput};
 use super::synthesis::{synthesized_modes, SynthesisSummary};
-use crate::eigen::complex_modes::{companion_modes, normalised};
+use crate::eigen::complex_modes::normalised;
 use crate::eigen::sparse_ops::matmat;
-use crate::eigen::{
-    project, real_modes_with_progress, ComplexMode, Progress, RealModeSettings, RealModes,
-};
+use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
 use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
@@ -50,9 +49,13 @@ pub struct ModeReport {
     pub damping_ratio: f64,
     /// ξ below the threshold (−1e−6).
     pub unstable: bool,
-    /// Energy shares.
-    pub shares: Shares,
-    /// Finer shares: high wheel, low wheel, axle, high rail, low rail, sleepers.
+    /// Energy shares (every mode of a [`ShareScope::AllModes`] report; the unstable and the
+    /// least-damped modes of a [`ShareScope::UnstableAndLeastDamped`] one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shares: Option<Shares>,
+    /// Finer shares: high wheel, low wheel, axle, high rail, low rail, sleepers (empty when
+    /// `shares` is None).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub component_shares: BTreeMap<String, f64>,
     /// Corrugation wavelength v/f (m).
     pub wavelength_m: f64,
@@ -79,8 +82,11 @@ pub struct SolveSummary {
     pub worst_residual: f64,
     /// Shifts of the Lanczos extraction.
     pub shifts: usize,
-    /// Worst relative residual of the dense complex (companion) solve.
+    /// Worst relative residual of the complex (companion) solve.
     pub complex_residual: f64,
+    /// How the complex modes were found: the low-rank update of the friction-free companion
+    /// (its Aberth sweeps and deflated poles) or a dense solve (and why).
+    pub complex_solver: String,
     /// How the real modes were found: "component_synthesis" or "lanczos".
     pub real_mode_method: RealModeMethod,
     /// The component mode synthesis, when used.
@@ -126,6 +132,17 @@ pub struct StabilityReport {
     pub unstable_shapes: Vec<(usize, Vec<c64>)>,
 }
 
+/// Which modes of a report carry energy shares (and so need their eigenvectors).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShareScope {
+    /// Every mode in the band: the stability report of the CLI and the library route of `run`.
+    AllModes,
+    /// The unstable modes and the least-damped one: what the FMU's outputs and a sweep's rows
+    /// carry. A low-rank re-analysis then needs the eigenvectors of those modes only, and the
+    /// report holds no physical mode shapes (`unstable_shapes` is empty).
+    UnstableAndLeastDamped,
+}
+
 /// Analyses `op` under `config`; `progress` hears the real-mode extraction.
 pub fn analyse(
     config: &StabilityConfig,
@@ -146,11 +163,6 @@ pub struct PreparedAnalysis {
     built: StabilityModel,
     system: SystemMatrices,
     real: RealModes,
-    m_r: Mat<f64>,
-    c_r: Mat<f64>,
-    k_r: Mat<f64>,
-    /// Φᵀ g_j (normal functional) per contact.
-    normal_projections: [Vec<f64>; 2],
     /// B_g = Φ_gᵀ (MΦ)_g per component g (rows of component g only): the kinetic energy of
     /// component g in a mode of modal coordinates q is Re(qᴴ B_g q).
     component_mass: Vec<Mat<f64>>,
@@ -158,6 +170,8 @@ pub struct PreparedAnalysis {
     synthesis: Option<SynthesisSummary>,
     /// Doubts of the real-mode solve, repeated in every report.
     real_mode_warnings: Vec<String>,
+    /// The friction-free companion, diagonalised for the low-rank friction updates.
+    complex: ComplexSolver,
 }
 
 impl PreparedAnalysis {
@@ -196,36 +210,42 @@ impl PreparedAnalysis {
         let t = Instant::now();
         let phi = &real.shapes;
         let mass_phi = matmat(&system.mass, phi);
-        let (m_r, c_r, k_r) = (
-            phi.transpose() * &mass_phi,
-            project(&system.damping, phi),
-            project(&system.stiffness, phi),
-        );
-        let normal_projections = [0, 1].map(|j| {
-            let coupling = &built.model.friction_couplings[j];
-            let g = relative_along(
-                &coupling.normal_a,
-                coupling.normal_b.as_ref(),
-                coupling.normal,
-            );
-            project_functional(&system, phi, &g)
-        });
+        let normals = (0..2)
+            .map(|j| {
+                let coupling = &built.model.friction_couplings[j];
+                let g = relative_along(
+                    &coupling.normal_a,
+                    coupling.normal_b.as_ref(),
+                    coupling.normal,
+                );
+                project_functional(&system, phi, &g)
+            })
+            .collect();
+        let reduced = ReducedSystem {
+            mass: phi.transpose() * &mass_phi,
+            damping: project(&system.damping, phi),
+            stiffness: project(&system.stiffness, phi),
+            normals,
+        };
         let groups = share_groups(&built, &system);
         let component_mass = component_mass_matrices(phi, &mass_phi, &groups);
         seconds.insert("projection".to_string(), t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        let complex = ComplexSolver::new(reduced, config.solver.complex_modes);
+        seconds.insert(
+            "friction_free_diagonalisation".to_string(),
+            t.elapsed().as_secs_f64(),
+        );
         Ok(PreparedAnalysis {
             config: config.clone(),
             built,
             system,
             real,
-            m_r,
-            c_r,
-            k_r,
-            normal_projections,
             component_mass,
             seconds,
             synthesis,
             real_mode_warnings,
+            complex,
         })
     }
 
@@ -256,13 +276,24 @@ impl PreparedAnalysis {
     /// coefficient `mu` on the prepared modes. The contact angles and normal forces are those
     /// the analysis was prepared with.
     pub fn analyse(&self, mu: f64, op: &OperatingPoint) -> Result<StabilityReport, String> {
+        self.analyse_with(mu, op, ShareScope::AllModes)
+    }
+
+    /// [`Self::analyse`] with energy shares for the modes of `scope` only.
+    pub fn analyse_with(
+        &self,
+        mu: f64,
+        op: &OperatingPoint,
+        scope: ShareScope,
+    ) -> Result<StabilityReport, String> {
         if !(mu.is_finite() && mu >= 0.0) {
             return Err(format!("mu must be finite and ≥ 0, got {mu}"));
         }
         let t = Instant::now();
         let phi = &self.real.shapes;
         let mut contacts = self.built.contacts;
-        let mut k_total = self.k_r.clone();
+        let mut forces = Vec::with_capacity(2);
+        let mut coefficients = Vec::with_capacity(2);
         for (j, wheel) in [op.high, op.low].iter().enumerate() {
             let contact = &mut contacts[j];
             contact.input = wheel.with_normal_force(contact.input.normal_force_n);
@@ -274,34 +305,49 @@ impl PreparedAnalysis {
                 coupling.force_b.as_ref(),
                 contact.creep_direction,
             );
-            let h_r = project_functional(&self.system, phi, &h);
-            let c = contact.input.saturation * mu * contact.normal_stiffness_n_per_m;
-            let g_r = &self.normal_projections[j];
-            for (a, ha) in h_r.iter().enumerate() {
-                for (b, gb) in g_r.iter().enumerate() {
-                    k_total[(a, b)] += c * ha * gb;
-                }
-            }
+            forces.push(project_functional(&self.system, phi, &h));
+            coefficients.push(contact.input.saturation * mu * contact.normal_stiffness_n_per_m);
         }
-        let complex = companion_modes(self.m_r.as_ref(), self.c_r.as_ref(), k_total.as_ref())
-            .map_err(|e| e.to_string())?;
+        let terms: Vec<FrictionTerm> = forces
+            .iter()
+            .zip(&coefficients)
+            .map(|(force, &coefficient)| FrictionTerm { coefficient, force })
+            .collect();
         let band = &self.config.solver;
-        let in_band: Vec<&ComplexMode> = complex
+        let threshold = band.unstable_below;
+        let select = |eigenvalues: &[c64]| -> Vec<bool> {
+            let xi: Vec<f64> = eigenvalues.iter().map(|l| -2.0 * l.re / l.im).collect();
+            let least = xi.iter().copied().min_by(f64::total_cmp);
+            xi.iter()
+                .map(|&x| scope == ShareScope::AllModes || x < threshold || Some(x) == least)
+                .collect()
+        };
+        let complex = self
+            .complex
+            .solve(&terms, (band.f_min_hz, band.f_max_hz), &select)?;
+        let with_vectors: Vec<&[c64]> = complex
             .modes
             .iter()
-            .filter(|m| m.frequency_hz >= band.f_min_hz && m.frequency_hz <= band.f_max_hz)
+            .filter_map(|m| m.coordinates.as_deref())
             .collect();
-        let energies = component_energies(&self.component_mass, &in_band);
-        let modes: Vec<ModeReport> = in_band
+        let mut energies = component_energies(&self.component_mass, &with_vectors).into_iter();
+        let modes: Vec<ModeReport> = complex
+            .modes
             .iter()
-            .zip(energies)
-            .map(|(m, energy)| mode_report(m, energy, op.speed_mps, band.unstable_below))
+            .map(|m| {
+                let energy = m.coordinates.as_ref().and_then(|_| energies.next());
+                mode_report(m, energy, op.speed_mps, threshold)
+            })
             .collect();
         let unstable_shapes = modes
             .iter()
+            .zip(&complex.modes)
             .enumerate()
-            .filter(|(_, m)| m.unstable)
-            .map(|(i, _)| (i, physical_shape(phi, &in_band[i].coordinates)))
+            .filter(|(_, (m, _))| m.unstable && scope == ShareScope::AllModes)
+            .filter_map(|(i, (_, band_mode))| {
+                let q = band_mode.coordinates.as_deref()?;
+                Some((i, physical_shape(phi, q)))
+            })
             .collect();
         let mut seconds = self.seconds.clone();
         seconds.insert("complex_modes".to_string(), t.elapsed().as_secs_f64());
@@ -309,9 +355,10 @@ impl PreparedAnalysis {
             .iter()
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
         let mut warnings = self.real_mode_warnings.clone();
+        warnings.extend(complex.warnings.iter().cloned());
         if complex.worst_residual > 1e-8 {
             warnings.push(format!(
-                "the dense complex solve has an eigenvector residual of {:.1e} (repeated or near-defective mode pairs); eigenvalues are reliable, energy shares of such pairs less so",
+                "the complex solve has an eigenvector residual of {:.1e} (repeated or near-defective mode pairs); eigenvalues are reliable, energy shares of such pairs less so",
                 complex.worst_residual
             ));
         }
@@ -327,6 +374,7 @@ impl PreparedAnalysis {
             worst_residual: self.real.residuals.iter().copied().fold(0.0, f64::max),
             shifts: self.real.shifts.len(),
             complex_residual: complex.worst_residual,
+            complex_solver: complex.solver.clone(),
             real_mode_method: self.config.solver.real_modes,
             synthesis: self.synthesis.clone(),
             seconds,
@@ -336,8 +384,9 @@ impl PreparedAnalysis {
             min_damping_ratio: least.map_or(0.0, |m| m.damping_ratio),
             frequency_at_min_hz: least.map_or(0.0, |m| m.frequency_hz),
             wavelength_at_min_m: least.map_or(0.0, |m| m.wavelength_m),
-            low_rail_share_at_min: least.map_or(0.0, |m| m.shares.low_rail),
-            high_rail_share_at_min: least.map_or(0.0, |m| m.shares.high_rail),
+            // The least-damped mode always carries its shares (ShareScope).
+            low_rail_share_at_min: least.and_then(|m| m.shares).map_or(0.0, |s| s.low_rail),
+            high_rail_share_at_min: least.and_then(|m| m.shares).map_or(0.0, |s| s.high_rail),
             modes,
             contacts,
             normal_force_source: self.built.normal_force_source,
@@ -348,6 +397,15 @@ impl PreparedAnalysis {
             warnings,
             unstable_shapes,
         })
+    }
+
+    /// The same prepared analysis with the complex modes found by `method` (the real modes
+    /// and projections are kept; the low-rank update diagonalises the friction-free
+    /// companion again).
+    pub fn with_complex_method(mut self, method: ComplexModeMethod) -> PreparedAnalysis {
+        self.config.solver.complex_modes = method;
+        self.complex = self.complex.with_method(method);
+        self
     }
 
     /// The assembled system (for VTK output and checks).
@@ -448,11 +506,11 @@ fn component_mass_matrices(phi: &Mat<f64>, mass_phi: &Mat<f64>, groups: &[usize]
 }
 
 /// Kinetic energy Re(qᴴ B_g q) = q_reᵀ B_g q_re + q_imᵀ B_g q_im of every component in every
-/// mode (B_g real), by matrix products over all modes at once.
-fn component_energies(component_mass: &[Mat<f64>], modes: &[&ComplexMode]) -> Vec<[f64; 6]> {
+/// mode of modal coordinates q (B_g real), by matrix products over all modes at once.
+fn component_energies(component_mass: &[Mat<f64>], modes: &[&[c64]]) -> Vec<[f64; 6]> {
     let size = component_mass.first().map_or(0, |b| b.nrows());
-    let q_re = Mat::from_fn(size, modes.len(), |i, k| modes[k].coordinates[i].re);
-    let q_im = Mat::from_fn(size, modes.len(), |i, k| modes[k].coordinates[i].im);
+    let q_re = Mat::from_fn(size, modes.len(), |i, k| modes[k][i].re);
+    let q_im = Mat::from_fn(size, modes.len(), |i, k| modes[k][i].im);
     let mut energies = vec![[0.0; 6]; modes.len()];
     for (g, b) in component_mass.iter().enumerate() {
         let (b_re, b_im) = (b * &q_re, b * &q_im);
@@ -478,24 +536,33 @@ fn physical_shape(phi: &Mat<f64>, q: &[c64]) -> Vec<c64> {
     )
 }
 
-fn mode_report(mode: &ComplexMode, energy: [f64; 6], speed_mps: f64, threshold: f64) -> ModeReport {
-    let total: f64 = energy.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    let share = energy.map(|e| e / total);
+fn mode_report(
+    mode: &BandMode,
+    energy: Option<[f64; 6]>,
+    speed_mps: f64,
+    threshold: f64,
+) -> ModeReport {
+    let share = energy.map(|energy| {
+        let total: f64 = energy.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        energy.map(|e| e / total)
+    });
     ModeReport {
         frequency_hz: mode.frequency_hz,
         damping_ratio: mode.damping_ratio,
         unstable: mode.damping_ratio < threshold,
-        shares: Shares {
+        shares: share.map(|share| Shares {
             wheelset: share[0] + share[1] + share[2],
             high_rail: share[3],
             low_rail: share[4],
             sleepers: share[5],
-        },
-        component_shares: COMPONENTS
-            .iter()
-            .zip(share)
-            .map(|(c, s)| (c.to_string(), s))
-            .collect(),
+        }),
+        component_shares: share.map_or_else(BTreeMap::new, |share| {
+            COMPONENTS
+                .iter()
+                .zip(share)
+                .map(|(c, s)| (c.to_string(), s))
+                .collect()
+        }),
         wavelength_m: if mode.frequency_hz > 0.0 {
             speed_mps / mode.frequency_hz
         } else {

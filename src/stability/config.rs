@@ -60,8 +60,22 @@ pub struct SolverSettings {
     /// Keep component modes in the disk cache (`$CORRUGATION_CACHE_DIR`, else
     /// `~/.cache/corrugation`); cached modes are re-verified before use.
     pub component_cache: bool,
+    /// How the complex modes are found from the real ones.
+    pub complex_modes: ComplexModeMethod,
     /// Lanczos settings (its `max_frequency_hz` is replaced by `f_extract_hz`).
     pub lanczos: RealModeSettings,
+}
+
+/// How the complex modes of the projected friction-coupled problem are found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ComplexModeMethod {
+    /// The friction-free companion matrix is diagonalised once per prepared model; each
+    /// friction state (a rank-two update) is then solved from its secular determinant in
+    /// O(n²), checked by trace sums and residuals, with the dense solve as the fallback.
+    LowRankUpdate,
+    /// A dense real Schur solve of the whole companion matrix for every friction state.
+    Dense,
 }
 
 /// How the real modes of the coupled wheelset–track model are found.
@@ -85,6 +99,7 @@ impl Default for SolverSettings {
             real_modes: RealModeMethod::ComponentSynthesis,
             component_cutoff_factor: 1.5,
             component_cache: true,
+            complex_modes: ComplexModeMethod::LowRankUpdate,
             lanczos: RealModeSettings::default(),
         }
     }

@@ -6,6 +6,7 @@
 //! shares, verdict).
 
 pub mod analysis;
+pub mod complex_solve;
 pub mod config;
 pub mod contact;
 pub mod curving_point;
@@ -15,7 +16,7 @@ pub mod plot;
 pub mod synthesis;
 pub mod vtk;
 
-pub use analysis::{analyse, ModeReport, PreparedAnalysis, Shares, StabilityReport};
+pub use analysis::{analyse, ModeReport, PreparedAnalysis, ShareScope, Shares, StabilityReport};
 pub use config::{Fidelity, StabilityConfig};
 pub use curving_point::{curve_operating_point, operating_point_from_report};
 pub use operating_point::{OperatingPoint, WheelInput};

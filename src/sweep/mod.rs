@@ -31,7 +31,7 @@ use rayon::prelude::*;
 
 use crate::stability::curving_point::curve_operating_point;
 use crate::stability::{
-    OperatingPoint, PreparedAnalysis, Shares, StabilityConfig, StabilityReport,
+    OperatingPoint, PreparedAnalysis, ShareScope, Shares, StabilityConfig, StabilityReport,
 };
 use crate::wheelset::Side;
 
@@ -125,15 +125,13 @@ impl PointSummary {
             min_damping_ratio: report.min_damping_ratio,
             frequency_at_min_hz: report.frequency_at_min_hz,
             wavelength_at_min_m: report.wavelength_at_min_m,
-            shares_at_min: least.map_or(
-                Shares {
-                    wheelset: 0.0,
-                    high_rail: 0.0,
-                    low_rail: 0.0,
-                    sleepers: 0.0,
-                },
-                |m| m.shares,
-            ),
+            // The least-damped mode always carries its shares (ShareScope).
+            shares_at_min: least.and_then(|m| m.shares).unwrap_or(Shares {
+                wheelset: 0.0,
+                high_rail: 0.0,
+                low_rail: 0.0,
+                sleepers: 0.0,
+            }),
         }
     }
 }
@@ -666,8 +664,10 @@ impl Plan<'_> {
                 let values = sweep.point_values(i);
                 let op = *self.points[i].op.as_ref().expect("grouped points resolve");
                 let mu = sweep.config_for(&values).mu;
-                let result = catch_unwind(AssertUnwindSafe(|| prepared.analyse(mu, &op)))
-                    .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
+                let result = catch_unwind(AssertUnwindSafe(|| {
+                    prepared.analyse_with(mu, &op, ShareScope::UnstableAndLeastDamped)
+                }))
+                .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
                 match result {
                     Ok(report) => {
                         let mut used = op;

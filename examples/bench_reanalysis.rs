@@ -1,0 +1,150 @@
+//! Re-analysis benchmark (issue 7, target 2): one prepared model (the default configuration at
+//! the paper's Fig. 4 contact angles, normal forces given so that only the friction state
+//! changes), then friction states (traction angle α, μ, creep signs) analysed by the dense
+//! solve and by the low-rank update of the friction-free companion, the latter with energy
+//! shares for every mode (the CLI's report) and for the unstable and least-damped modes only
+//! (what an FMU step or a sweep point outputs). Prints one row per state: the three times, the
+//! least ξ of each solve, and the largest differences in ξ and f over the band.
+//!
+//! `cargo run --release --example bench_reanalysis [-- --quick | --short] [--repeat N]`
+//! (`--quick`: the small test model and four states; `--short`: the default model and six
+//! states; `--repeat N`: also analyse one state N times and print the median and fastest).
+
+use std::time::Instant;
+
+use corrugation::stability::config::ComplexModeMethod;
+use corrugation::stability::{
+    OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
+};
+
+/// The small model of the tests (2.4 m of track, 16-segment wheelset, band to 1 kHz).
+const QUICK_CONFIG: &str = "[track]\ntrack_length_m = 2.4\n[rail_mesh]\nfine_length_m = 0.05\ncoarse_length_m = 0.15\n[wheelset]\nn_theta = 16\nelement_size_m = 0.04\naxle_element_length_m = 0.1\n[solver]\nf_max_hz = 1000.0\nf_extract_hz = 1500.0\n";
+
+/// Largest |Δξ| and |Δf|/f between two reports' modes (matched in order; counts must agree).
+fn differences(a: &StabilityReport, b: &StabilityReport) -> (f64, f64) {
+    if a.modes.len() != b.modes.len() {
+        return (f64::INFINITY, f64::INFINITY);
+    }
+    a.modes
+        .iter()
+        .zip(&b.modes)
+        .fold((0.0, 0.0), |(dx, df), (x, y)| {
+            (
+                f64::max(dx, (x.damping_ratio - y.damping_ratio).abs()),
+                f64::max(df, (x.frequency_hz - y.frequency_hz).abs() / y.frequency_hz),
+            )
+        })
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let config = if quick {
+        StabilityConfig::from_toml_str(QUICK_CONFIG).expect("quick configuration")
+    } else {
+        StabilityConfig::default()
+    };
+    let mut op = OperatingPoint::paper_fig4();
+    op.high.normal_force_n = Some(88_000.0);
+    op.low.normal_force_n = Some(72_000.0);
+    let t = Instant::now();
+    let prepared = PreparedAnalysis::new(&config, &op, &mut |_| {}).expect("prepared analysis");
+    let prepare_s = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let dense = prepared.with_complex_method(ComplexModeMethod::Dense);
+    let swap_dense_s = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let fast = PreparedAnalysis::new(&config, &op, &mut |_| {})
+        .expect("prepared analysis")
+        .with_complex_method(ComplexModeMethod::LowRankUpdate);
+    let prepare_fast_s = t.elapsed().as_secs_f64();
+    println!(
+        "prepared: {} DOF, {} nodes; prepare {prepare_s:.1} s (incl. diagonalisation), again {prepare_fast_s:.1} s ({swap_dense_s:.3} s to switch to dense)",
+        fast.system().size(),
+        fast.model().model.node_count(),
+    );
+    let mut states = Vec::new();
+    let short = std::env::args().any(|a| a == "--short");
+    let (angles, mus): (Vec<f64>, Vec<f64>) = if quick {
+        (vec![0.0, 45.0], vec![0.3])
+    } else if short {
+        (vec![0.0, 45.0, 90.0], vec![0.3])
+    } else {
+        ((0..=9).map(|i| 10.0 * i as f64).collect(), vec![0.3, 0.5])
+    };
+    for &mu in &mus {
+        for &alpha in &angles {
+            for sign in [1.0, -1.0] {
+                let mut state = op;
+                state.high.traction_angle_deg = alpha;
+                state.low.traction_angle_deg = alpha;
+                state.low.longitudinal_creep_sign = sign;
+                states.push((mu, state));
+            }
+        }
+    }
+    println!("| μ | α (°) | low-wheel long. sign | dense (ms) | update, all shares (ms) | update, outputs' shares (ms) | ξ_min dense | ξ_min update | max Δξ | max Δf/f | update solver |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut worst = (0.0f64, 0.0f64);
+    let mut times = (Vec::new(), Vec::new(), Vec::new());
+    for (mu, state) in &states {
+        let t = Instant::now();
+        let reference = dense.analyse(*mu, state).expect("dense analysis");
+        let dense_ms = 1e3 * t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let updated = fast.analyse(*mu, state).expect("low-rank analysis");
+        let update_ms = 1e3 * t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let outputs = fast
+            .analyse_with(*mu, state, ShareScope::UnstableAndLeastDamped)
+            .expect("low-rank analysis, outputs' shares");
+        let outputs_ms = 1e3 * t.elapsed().as_secs_f64();
+        assert_eq!(differences(&outputs, &updated), (0.0, 0.0));
+        let (dxi, df) = differences(&updated, &reference);
+        worst = (worst.0.max(dxi), worst.1.max(df));
+        times.0.push(dense_ms);
+        times.1.push(update_ms);
+        times.2.push(outputs_ms);
+        println!(
+            "| {mu} | {} | {} | {dense_ms:.0} | {update_ms:.1} | {outputs_ms:.1} | {:.6} | {:.6} | {dxi:.1e} | {df:.1e} | {} |",
+            state.high.traction_angle_deg,
+            state.low.longitudinal_creep_sign,
+            reference.min_damping_ratio,
+            updated.min_damping_ratio,
+            updated.solve.complex_solver,
+        );
+    }
+    if let Some(repeats) = std::env::args()
+        .skip_while(|a| a != "--repeat")
+        .nth(1)
+        .and_then(|n| n.parse::<usize>().ok())
+    {
+        let (mu, state) = states[states.len() / 2];
+        let mut samples: Vec<f64> = (0..repeats)
+            .map(|_| {
+                let t = Instant::now();
+                fast.analyse_with(mu, &state, ShareScope::UnstableAndLeastDamped)
+                    .expect("repeat");
+                1e3 * t.elapsed().as_secs_f64()
+            })
+            .collect();
+        samples.sort_by(f64::total_cmp);
+        println!(
+            "{repeats} repeats of one state (outputs' shares): median {:.1} ms, fastest {:.1} ms",
+            samples[repeats / 2],
+            samples[0]
+        );
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    println!(
+        "\n{} states: median dense {:.0} ms, update {:.1} ms (all shares), {:.1} ms (outputs' shares); worst |Δξ| {:.1e}, worst |Δf|/f {:.1e}",
+        states.len(),
+        median(&mut times.0),
+        median(&mut times.1),
+        median(&mut times.2),
+        worst.0,
+        worst.1
+    );
+}

@@ -1,0 +1,434 @@
+//! Eigenvalues and eigenvectors of a low-rank update A = A₀ + U Wᵀ of a diagonalised real
+//! matrix A₀ = V D V⁻¹, from the secular determinant, in O(n²) instead of the O(n³) of a new
+//! dense solve.
+//!
+//! With Ũ = V⁻¹U and W̃ = VᵀW (n × r, r ≪ n), A is similar to D + Ũ W̃ᵀ, and Sylvester's
+//! identity det(I_n + X Yᵀ) = det(I_r + Yᵀ X) gives
+//!
+//! ```text
+//! det(A − λI) = Π_k (d_k − λ) · det S(λ),   S(λ) = I_r + Σ_k w̃_k ũ_kᵀ / (d_k − λ)
+//! ```
+//!
+//! (ũ_k, w̃_k the k-th rows of Ũ, W̃). Each eigenvalue λ_i is followed from the pole d_i it
+//! starts at (plus its first-order shift ũ_iᵀw̃_i). Taking the pole out of S, with
+//! A_i(λ) = I_r + Σ_{k≠i} w̃_k ũ_kᵀ/(d_k − λ), the matrix-determinant lemma gives
+//!
+//! ```text
+//! det(A − λI) = Π_{k≠i}(d_k − λ) · det A_i(λ) · q_i(λ),   q_i(λ) = d_i − λ + ũ_iᵀ A_i(λ)⁻¹ w̃_i,
+//! ```
+//!
+//! whose logarithmic derivative is finite at d_i. All eigenvalues are found at once by the
+//! Ehrlich–Aberth iteration (Aberth, Math. Comp. 27 (1973); Bini, Numer. Algorithms 13 (1996);
+//! Bini & Robol, J. Comput. Appl. Math. 272 (2014) for secular equations):
+//!
+//! ```text
+//! λ_i ← λ_i − 1 / ( p'/p(λ_i) − Σ_{j≠i} 1/(λ_i − λ_j) ),
+//! p'/p − Σ_{j≠i} 1/(λ_i − λ_j) = tr(A_i⁻¹A_i') + q_i'/q_i + Σ_{k≠i} (d_k − λ_k)/((λ_i − d_k)(λ_i − λ_k)),
+//! ```
+//!
+//! the last sum pairing each pole with its own eigenvalue so that nothing cancels when the
+//! eigenvalues barely move. A real A₀, U, W give conjugate pairs: only the members with
+//! Im ≥ 0 are iterated. Poles whose coupling ‖ũ_k‖‖w̃_k‖ is below rounding are eigenvalues
+//! of A unchanged (deflated) and leave the iteration.
+//!
+//! Every result checks itself: the power sums Σλ = tr A and Σλ² = tr A² (computed from A₀,
+//! U and W, not from V), the residual of each eigenvector in the similar form, and the
+//! similarity residual ‖V⁻¹A₀V − D‖ of the decomposition. Callers fall back to a dense solve
+//! when a check fails.
+
+use faer::linalg::solvers::DenseSolveCore;
+use faer::{c64, Mat, MatRef};
+use rayon::prelude::*;
+
+use super::real_schur::real_eigen;
+use super::secular::Secular;
+use super::EigenError;
+
+/// Relative error of the power sums Σλ, Σλ² above which the eigenvalues are rejected.
+const POWER_SUM_TOLERANCE: f64 = 1e-10;
+
+/// Which eigenpairs of an update the caller wants: eigenvectors of `vectors`, residual checks
+/// of `checked` (indices into the eigenvalues).
+#[derive(Debug, Clone, Default)]
+pub struct Selection {
+    /// Eigenvalues whose eigenvectors are formed.
+    pub vectors: Vec<usize>,
+    /// Eigenvalues whose eigenpair residuals are checked (usually a superset).
+    pub checked: Vec<usize>,
+}
+
+/// A₀ = V D V⁻¹ of a real matrix, kept for updates.
+#[derive(Debug, Clone)]
+pub struct Diagonalised {
+    /// The matrix A₀.
+    matrix: Mat<f64>,
+    /// Eigenvalues d_k: conjugate pairs adjacent (Im > 0 first), then as the Schur form gives.
+    values: Vec<c64>,
+    /// Right eigenvectors V (columns, unit norm).
+    right: Mat<c64>,
+    /// V⁻¹ (its rows are the left eigenvectors), as real and imaginary parts (so that V⁻¹U
+    /// for a real U is two real products).
+    left: [Mat<f64>; 2],
+    /// For each pole, the index of its conjugate partner (itself for a real pole).
+    partner: Vec<usize>,
+    /// max|d_k|.
+    spectral_radius: f64,
+    /// tr A₀ and tr A₀².
+    traces: [f64; 2],
+    /// ‖V⁻¹A₀V − D‖_max / max|d_k|.
+    similarity_residual: f64,
+}
+
+/// Eigenpairs of an updated matrix.
+#[derive(Debug, Clone)]
+pub struct UpdatedEigen {
+    /// All eigenvalues, in the order of the poles they moved from.
+    pub values: Vec<c64>,
+    /// Eigenvectors (columns, in the original coordinates, rows `rows` only) of the eigenvalues
+    /// at `vector_indices`.
+    pub vectors: Mat<c64>,
+    /// Which eigenvalues the columns of `vectors` belong to.
+    pub vector_indices: Vec<usize>,
+    /// The same eigenvectors y in the coordinates of D + ŨW̃ᵀ (z = V y).
+    pub coordinates: Mat<c64>,
+    /// Worst relative residual of the checked eigenpairs in the similar form D + ŨW̃ᵀ, plus
+    /// the similarity residual of the decomposition.
+    pub worst_residual: f64,
+    /// Relative errors of Σλ and Σλ² against tr A and tr A².
+    pub power_sum_errors: [f64; 2],
+    /// Aberth sweeps taken.
+    pub sweeps: usize,
+    /// Poles deflated (coupling below rounding).
+    pub deflated: usize,
+}
+
+impl Diagonalised {
+    /// Diagonalises `a0` (dense real Schur form and back substitution, then V⁻¹ by LU) and
+    /// measures how well V⁻¹A₀V = D holds.
+    pub fn new(a0: MatRef<'_, f64>) -> Result<Diagonalised, EigenError> {
+        let n = a0.nrows();
+        if a0.ncols() != n || n == 0 {
+            return Err(EigenError::Input(
+                "the matrix to diagonalise must be square and not empty".into(),
+            ));
+        }
+        let (values, vectors) = real_eigen(nalgebra::DMatrix::from_fn(n, n, |i, j| a0[(i, j)]))?;
+        let right = Mat::<c64>::from_fn(n, n, |i, k| vectors[k][i]);
+        let left = right.partial_piv_lu().inverse();
+        let partner = conjugate_partners(&values);
+        let spectral_radius = values.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        let a0_complex = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a0[(i, j)], 0.0));
+        let similar = &left * (&a0_complex * &right);
+        let left = [
+            Mat::<f64>::from_fn(n, n, |i, j| left[(i, j)].re),
+            Mat::<f64>::from_fn(n, n, |i, j| left[(i, j)].im),
+        ];
+        let mut worst: f64 = 0.0;
+        for j in 0..n {
+            for i in 0..n {
+                let target = if i == j {
+                    values[i]
+                } else {
+                    c64::new(0.0, 0.0)
+                };
+                worst = worst.max((similar[(i, j)] - target).norm());
+            }
+        }
+        let traces = [
+            (0..n).map(|i| a0[(i, i)]).sum(),
+            (0..n)
+                .map(|i| (0..n).map(|j| a0[(i, j)] * a0[(j, i)]).sum::<f64>())
+                .sum(),
+        ];
+        Ok(Diagonalised {
+            matrix: a0.to_owned(),
+            values,
+            right,
+            left,
+            partner,
+            spectral_radius: spectral_radius.max(f64::MIN_POSITIVE),
+            traces,
+            similarity_residual: worst / spectral_radius.max(f64::MIN_POSITIVE),
+        })
+    }
+
+    /// The eigenvalues d_k of A₀.
+    pub fn values(&self) -> &[c64] {
+        &self.values
+    }
+
+    /// ‖V⁻¹A₀V − D‖_max / max|d_k|: how far the decomposition can be trusted.
+    pub fn similarity_residual(&self) -> f64 {
+        self.similarity_residual
+    }
+
+    /// M V for a real M (rows × n): what maps eigenvector coordinates y to M z.
+    pub fn times_right(&self, m: MatRef<'_, f64>) -> Mat<c64> {
+        let m = Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+        &m * &self.right
+    }
+
+    /// W̃ = VᵀW for a real W (n × r); it depends only on W, so callers that keep W keep W̃.
+    pub fn project_right(&self, w: MatRef<'_, f64>) -> Mat<c64> {
+        let w = Mat::<c64>::from_fn(w.nrows(), w.ncols(), |i, j| c64::new(w[(i, j)], 0.0));
+        self.right.transpose() * &w
+    }
+
+    /// Ũ = V⁻¹U for a real U (n × r).
+    pub fn project_left(&self, u: MatRef<'_, f64>) -> Mat<c64> {
+        let (re, im) = (&self.left[0] * u, &self.left[1] * u);
+        Mat::from_fn(re.nrows(), re.ncols(), |i, j| {
+            c64::new(re[(i, j)], im[(i, j)])
+        })
+    }
+
+    /// Eigenvalues of A₀ + U Wᵀ, and the eigenvectors (rows `rows` of them) and residual
+    /// checks of the eigenvalues `select` picks from the list of all of them. `w_tilde` is
+    /// [`Self::project_right`] of `w`.
+    pub fn update(
+        &self,
+        u: MatRef<'_, f64>,
+        w: MatRef<'_, f64>,
+        w_tilde: MatRef<'_, c64>,
+        rows: std::ops::Range<usize>,
+        select: impl FnOnce(&[c64]) -> Selection,
+    ) -> Result<UpdatedEigen, EigenError> {
+        let n = self.values.len();
+        let r = u.ncols();
+        if u.nrows() != n || w.nrows() != n || w.ncols() != r || w_tilde.nrows() != n {
+            return Err(EigenError::Input(format!(
+                "a rank-{r} update of an {n} × {n} matrix needs U and W of {n} × {r}"
+            )));
+        }
+        let u_tilde = self.project_left(u);
+        let secular = Secular::new(&self.values, &self.partner, u_tilde.as_ref(), w_tilde);
+        let (values, sweeps) = secular.roots(self.spectral_radius)?;
+        let power_sum_errors = self.power_sum_errors(u, w, &values);
+        if power_sum_errors
+            .iter()
+            .any(|e| e.is_nan() || *e > POWER_SUM_TOLERANCE)
+        {
+            return Err(EigenError::NotConverged {
+                detail: format!(
+                    "the updated eigenvalues fail the trace checks (Σλ off by {:.1e}, Σλ² by {:.1e})",
+                    power_sum_errors[0], power_sum_errors[1]
+                ),
+            });
+        }
+        let Selection {
+            vectors: vector_indices,
+            checked,
+        } = select(&values);
+        let mut y = Mat::<c64>::zeros(n, vector_indices.len());
+        for (c, &i) in vector_indices.iter().enumerate() {
+            for (k, v) in secular.eigenvector(i, values[i]).into_iter().enumerate() {
+                y[(k, c)] = v;
+            }
+        }
+        // The residual check covers every eigenpair in `checked`, whichever vectors are kept,
+        // so that it does not depend on what the caller needed.
+        let worst = checked
+            .par_iter()
+            .map(|&i| {
+                let vector = secular.eigenvector(i, values[i]);
+                secular.residual(&vector, values[i]) / self.spectral_radius
+            })
+            .reduce(|| 0.0, f64::max);
+        let vectors = self.right.subrows(rows.start, rows.len()) * &y;
+        Ok(UpdatedEigen {
+            values,
+            vectors,
+            vector_indices,
+            coordinates: y,
+            worst_residual: worst + self.similarity_residual,
+            power_sum_errors,
+            sweeps,
+            deflated: secular.deflated.iter().filter(|d| **d).count(),
+        })
+    }
+
+    /// |Σλ − tr A| / Σ|λ| and |Σλ² − tr A²| / Σ|λ|², with tr A = tr A₀ + tr(WᵀU) and
+    /// tr A² = tr A₀² + 2 tr(Wᵀ A₀ U) + tr((WᵀU)²).
+    fn power_sum_errors(&self, u: MatRef<'_, f64>, w: MatRef<'_, f64>, values: &[c64]) -> [f64; 2] {
+        let wu = w.transpose() * u;
+        let wau = w.transpose() * (&self.matrix * u);
+        let r = wu.nrows();
+        let trace_wu: f64 = (0..r).map(|a| wu[(a, a)]).sum();
+        let trace_wau: f64 = (0..r).map(|a| wau[(a, a)]).sum();
+        let trace_wu_sq: f64 = (0..r)
+            .map(|a| (0..r).map(|b| wu[(a, b)] * wu[(b, a)]).sum::<f64>())
+            .sum();
+        let trace = self.traces[0] + trace_wu;
+        let trace_sq = self.traces[1] + 2.0 * trace_wau + trace_wu_sq;
+        let sum: c64 = values.iter().sum();
+        let sum_sq: c64 = values.iter().map(|v| v * v).sum();
+        let scale: f64 = values
+            .iter()
+            .map(|v| v.norm())
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE);
+        let scale_sq: f64 = values
+            .iter()
+            .map(|v| v.norm_sqr())
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE);
+        [
+            (sum - trace).norm() / scale,
+            (sum_sq - trace_sq).norm() / scale_sq,
+        ]
+    }
+}
+
+/// Each eigenvalue's conjugate partner (itself when real), assuming pairs are adjacent as
+/// [`real_eigen`] returns them.
+fn conjugate_partners(values: &[c64]) -> Vec<usize> {
+    let mut partner: Vec<usize> = (0..values.len()).collect();
+    let mut k = 0;
+    while k < values.len() {
+        if values[k].im != 0.0 && k + 1 < values.len() && values[k + 1] == values[k].conj() {
+            partner[k] = k + 1;
+            partner[k + 1] = k;
+            k += 2;
+        } else {
+            k += 1;
+        }
+    }
+    partner
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eigen::complex_modes::Companion;
+
+    fn random_matrix(rows: usize, cols: usize, seed: &mut u64) -> Mat<f64> {
+        Mat::from_fn(rows, cols, |_, _| {
+            *seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+    }
+
+    /// The eigenvalues of `a` by the dense solve, sorted for matching.
+    fn dense_values(a: MatRef<'_, f64>) -> Vec<c64> {
+        let n = a.nrows();
+        let (mut values, _) =
+            real_eigen(nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)])).unwrap();
+        values.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+        values
+    }
+
+    /// Largest distance from each updated eigenvalue to the nearest dense one, relative to the
+    /// spectral radius, and the same the other way round (so no eigenvalue is missed).
+    fn spectrum_distance(updated: &[c64], dense: &[c64]) -> f64 {
+        let radius = dense.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        let nearest = |x: &c64, set: &[c64]| {
+            set.iter()
+                .map(|y| (x - y).norm())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let forward = updated
+            .iter()
+            .map(|x| nearest(x, dense))
+            .fold(0.0, f64::max);
+        let backward = dense
+            .iter()
+            .map(|x| nearest(x, updated))
+            .fold(0.0, f64::max);
+        forward.max(backward) / radius
+    }
+
+    fn check_update(a0: &Mat<f64>, u: &Mat<f64>, w: &Mat<f64>) -> UpdatedEigen {
+        let n = a0.nrows();
+        let diagonalised = Diagonalised::new(a0.as_ref()).unwrap();
+        let w_tilde = diagonalised.project_right(w.as_ref());
+        let updated = diagonalised
+            .update(u.as_ref(), w.as_ref(), w_tilde.as_ref(), 0..n, |values| {
+                let upper: Vec<usize> =
+                    (0..values.len()).filter(|&k| values[k].im >= 0.0).collect();
+                Selection {
+                    vectors: upper.clone(),
+                    checked: upper,
+                }
+            })
+            .unwrap();
+        let a = a0 + u * w.transpose();
+        let distance = spectrum_distance(&updated.values, &dense_values(a.as_ref()));
+        assert!(
+            distance < 1e-10,
+            "eigenvalues differ from the dense solve by {distance:.2e}"
+        );
+        // The eigenvectors satisfy A z = λ z in the original coordinates.
+        let a_complex = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));
+        let az = &a_complex * &updated.vectors;
+        for (c, &k) in updated.vector_indices.iter().enumerate() {
+            let lambda = updated.values[k];
+            let (mut residual, mut norm) = (0.0, 0.0);
+            for i in 0..n {
+                residual += (az[(i, c)] - lambda * updated.vectors[(i, c)]).norm_sqr();
+                norm += updated.vectors[(i, c)].norm_sqr();
+            }
+            let relative = (residual / norm).sqrt() / diagonalised.spectral_radius;
+            assert!(
+                relative < 1e-9,
+                "eigenvector of λ = {lambda} has residual {relative:.2e}"
+            );
+        }
+        updated
+    }
+
+    #[test]
+    fn rank_two_update_of_a_random_matrix_matches_the_dense_solve() {
+        let mut seed = 7u64;
+        let a0 = random_matrix(80, 80, &mut seed);
+        let u = random_matrix(80, 2, &mut seed);
+        let w = random_matrix(80, 2, &mut seed);
+        let updated = check_update(&a0, &u, &w);
+        assert!(updated.power_sum_errors.iter().all(|e| *e < 1e-12));
+    }
+
+    /// A damped spring chain with two identical oscillators that nothing couples to (an exactly
+    /// repeated pair, deflated), and a friction-like rank-two term K += μ (h₁g₁ᵀ + h₂g₂ᵀ)
+    /// strong enough to make modes coalesce (a flutter pair with Re λ > 0).
+    #[test]
+    fn friction_update_of_a_companion_with_a_repeated_decoupled_pair() {
+        let chain = 10;
+        let n = chain + 2;
+        let mut k = Mat::<f64>::zeros(n, n);
+        let mut c = Mat::<f64>::zeros(n, n);
+        for i in 0..chain {
+            k[(i, i)] += 2.0e6 * (1.0 + 0.1 * i as f64);
+            if i + 1 < chain {
+                k[(i, i + 1)] -= 0.9e6;
+                k[(i + 1, i)] -= 0.9e6;
+            }
+            c[(i, i)] = 20.0 * (i % 3) as f64;
+        }
+        for i in chain..n {
+            k[(i, i)] = 3.0e6;
+        }
+        let m = Mat::<f64>::from_fn(n, n, |i, j| f64::from(u8::from(i == j)));
+        let companion = Companion::new(m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+        let mut u = Mat::<f64>::zeros(2 * n, 2);
+        let mut w = Mat::<f64>::zeros(2 * n, 2);
+        for (j, (row, col)) in [(2, 3), (6, 5)].into_iter().enumerate() {
+            let mut h = vec![0.0; n];
+            h[row] = 1.0;
+            let column = companion.stiffness_column(&h);
+            for i in 0..2 * n {
+                u[(i, j)] = 2.0e6 * column[i];
+            }
+            w[(col, j)] = 1.0;
+        }
+        let updated = check_update(&companion.matrix, &u, &w);
+        assert_eq!(
+            updated.deflated, 4,
+            "the decoupled pair (±iω twice) is deflated"
+        );
+        assert!(
+            updated.values.iter().any(|v| v.re > 1e-6 * v.norm()),
+            "the friction coupling is strong enough to destabilise a pair"
+        );
+    }
+}

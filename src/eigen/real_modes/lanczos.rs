@@ -1,0 +1,448 @@
+//! One block shift-invert Lanczos run (Grimes, Lewis & Simon 1994, §3–4): the block Krylov
+//! space of A = (K − σM)⁻¹M in the M inner product, fully reorthogonalised (CGS2) against the
+//! locked modes and the basis, with the block-tridiagonal projection T whose Ritz pairs give
+//! the eigenvalues nearest σ.
+//!
+//! With blocks Q_j of p M-orthonormal vectors, A Q_j = Q_{j−1} B_{j−1}ᵀ + Q_j A_j + Q_{j+1} B_j
+//! (B_j upper triangular, from the M-orthonormalisation of the new block), so the Ritz pair
+//! (θ, Q s) has the residual ‖A x − θ x‖_M = ‖B_J s_J‖ with s_J the last p entries of s
+//! (the block analogue of Parlett §13.2). p right-hand sides share one pass over the LDLᵀ
+//! factor, which is what the block buys: the solve reads the factor once for p vectors.
+//! A column that collapses in the M-orthonormalisation (a deflated direction or an invariant
+//! subspace) gets B_j column entries of zero on the diagonal and is replaced by a fresh random
+//! vector, orthogonal to everything; T stays exact because A is self-adjoint.
+
+use faer::{Mat, MatMut, MatRef};
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+use super::super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::super::factor::ShiftedFactor;
+use super::super::sparse_ops::matmat;
+use super::super::EigenError;
+use crate::fe::SystemMatrices;
+
+/// Vectors kept together with their mass products, as columns of two n × k matrices.
+pub(super) struct MBasis {
+    n: usize,
+    vectors: Vec<f64>,
+    mass_vectors: Vec<f64>,
+}
+
+impl MBasis {
+    pub(super) fn new(n: usize) -> Self {
+        MBasis {
+            n,
+            vectors: Vec::new(),
+            mass_vectors: Vec::new(),
+        }
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.vectors.len() / self.n.max(1)
+    }
+
+    /// Appends the columns of `v` and their mass products `mv`.
+    pub(super) fn push(&mut self, v: MatRef<'_, f64>, mv: MatRef<'_, f64>) {
+        for k in 0..v.ncols() {
+            self.vectors.extend(v.col(k).iter());
+            self.mass_vectors.extend(mv.col(k).iter());
+        }
+    }
+
+    /// The vectors as an n × k matrix.
+    pub(super) fn matrix(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.vectors, self.n, self.len())
+    }
+
+    fn mass_matrix(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.mass_vectors, self.n, self.len())
+    }
+
+    /// One classical Gram–Schmidt pass in the M inner product on the columns of `w`, as two
+    /// matrix products: C = (MQ)ᵀ W, W ← W − Q C; returns C (k × p). Called twice per block
+    /// (CGS2, "twice is enough": Giraud, Langou & Rozložník 2005).
+    pub(super) fn orthogonalise(&self, w: MatMut<'_, f64>) -> Mat<f64> {
+        let k = self.len();
+        if k == 0 {
+            return Mat::zeros(0, w.ncols());
+        }
+        let c = tall_transpose_times(self.mass_matrix(), w.as_ref());
+        tall_times_add(w, self.matrix(), c.as_ref(), -1.0);
+        c
+    }
+}
+
+/// Modes accepted by one run: eigenvalues, M-normalised vectors, their mass products and
+/// true residuals.
+pub(super) struct LanczosRun {
+    pub values: Vec<f64>,
+    pub vectors: Mat<f64>,
+    pub mass_vectors: Mat<f64>,
+    pub residuals: Vec<f64>,
+    pub steps: usize,
+}
+
+/// Limits and tolerances of a run.
+pub(super) struct RunLimits {
+    pub want: usize,
+    pub max_steps: usize,
+    pub block_size: usize,
+    pub ritz_tolerance: f64,
+    pub residual_tolerance: f64,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// One block Lanczos run at the shift of `factor`, deflated against `locked`. Returns the
+/// converged modes in [lower, upper) whose true residual passes.
+pub(super) fn lanczos_run(
+    system: &SystemMatrices,
+    factor: &ShiftedFactor<'_>,
+    locked: &MBasis,
+    limits: &RunLimits,
+    rng: &mut ChaCha8Rng,
+) -> Result<LanczosRun, EigenError> {
+    let n = system.size();
+    let room = n - locked.len();
+    // Whole blocks only, so that the last block's B_J covers the whole residual; when the
+    // basis may fill the whole space left (small models), the block size divides that space.
+    let p = if room <= limits.max_steps {
+        (1..=limits.block_size.min(room).max(1))
+            .rev()
+            .find(|&d| room.is_multiple_of(d))
+            .unwrap_or(1)
+    } else {
+        limits.block_size.clamp(1, limits.max_steps)
+    };
+    let max_steps = (limits.max_steps.min(room) / p).max(1) * p;
+    let mut basis = MBasis::new(n);
+    // T's diagonal blocks A_j and subdiagonal blocks B_j.
+    let mut diagonal: Vec<Mat<f64>> = Vec::new();
+    let mut below: Vec<Mat<f64>> = Vec::new();
+    let start = Mat::<f64>::from_fn(n, p, |_, _| rng.random_range(-1.0..1.0));
+    let mut w = apply(system, factor, start.as_ref());
+    orthogonalise_twice(locked, &basis, w.as_mut());
+    let (mut q, mut mq, _) = m_orthonormalise(system, w, Some((factor, locked, &basis, rng)))?;
+    let mut last_check = 0;
+    // Ritz checks every 10 vectors, but at most every second block (the dense eigen-solve
+    // of T costs O(m³)).
+    let check_every = 10.max(2 * p);
+    loop {
+        let p = q.ncols();
+        basis.push(q.as_ref(), mq.as_ref());
+        let mut w = mq.clone();
+        factor.solve_in_place(w.as_mut());
+        let j = basis.len() - p;
+        let mut a = Mat::<f64>::zeros(p, p);
+        for _pass in 0..2 {
+            locked.orthogonalise(w.as_mut());
+            let c = basis.orthogonalise(w.as_mut());
+            a += c.subrows(j, p);
+        }
+        diagonal.push(Mat::from_fn(p, p, |r, s| 0.5 * (a[(r, s)] + a[(s, r)])));
+        let steps = basis.len();
+        let last = steps + p > max_steps;
+        // After the last block only its residual coefficients B_J are needed.
+        let replace = (!last).then_some((factor, locked, &basis, &mut *rng));
+        let (next_q, next_mq, b) = m_orthonormalise(system, w, replace)?;
+        let check = last || steps / check_every > last_check / check_every;
+        if check {
+            last_check = steps;
+            let pairs = ritz_pairs(&diagonal, &below, &b, factor.shift, limits.ritz_tolerance);
+            let inside: Vec<&RitzPair> = pairs
+                .iter()
+                .filter(|pair| pair.eigenvalue >= limits.lower && pair.eigenvalue < limits.upper)
+                .collect();
+            if inside.len() >= limits.want || last {
+                return Ok(accept(system, &basis, &inside, steps, limits));
+            }
+        }
+        below.push(b);
+        q = next_q;
+        mq = next_mq;
+    }
+}
+
+/// A Y = (K − σM)⁻¹ M Y.
+fn apply(system: &SystemMatrices, factor: &ShiftedFactor<'_>, y: MatRef<'_, f64>) -> Mat<f64> {
+    let mut w = matmat(&system.mass, &y.to_owned());
+    factor.solve_in_place(w.as_mut());
+    w
+}
+
+fn orthogonalise_twice(locked: &MBasis, basis: &MBasis, mut w: MatMut<'_, f64>) {
+    for _pass in 0..2 {
+        locked.orthogonalise(w.as_mut());
+        basis.orthogonalise(w.as_mut());
+    }
+}
+
+/// An M-orthonormal block Q, its mass product MQ, and the upper-triangular B of W = Q B.
+type OrthonormalBlock = (Mat<f64>, Mat<f64>, Mat<f64>);
+
+/// What a collapsed column is replaced with: the operator's factor, and the vectors the
+/// replacement must be M-orthogonal to.
+type Replacement<'r, 'f> = (
+    &'r ShiftedFactor<'f>,
+    &'r MBasis,
+    &'r MBasis,
+    &'r mut ChaCha8Rng,
+);
+
+/// M-orthonormalises the columns of `w` (already M-orthogonal to the locked modes and the
+/// basis) by modified Gram–Schmidt, twice: W = Q B with B upper triangular; returns Q, MQ, B.
+/// A column whose M-norm collapses below 1e−12 of the block's largest (a deflated direction)
+/// gets a zero diagonal entry in B; with `replace` it is replaced by a random vector passed
+/// through the operator and M-orthogonalised against everything, without it (the last block,
+/// where only B is needed) it is left as is.
+fn m_orthonormalise(
+    system: &SystemMatrices,
+    w: Mat<f64>,
+    mut replace: Option<Replacement<'_, '_>>,
+) -> Result<OrthonormalBlock, EigenError> {
+    let n = w.nrows();
+    let p = w.ncols();
+    let mw = matmat(&system.mass, &w);
+    if let Some(qr) = cholesky_qr2(w.as_ref(), mw.as_ref()) {
+        return Ok(qr);
+    }
+    let (mut w, mut mw) = (w, mw);
+    let scale = (0..p)
+        .map(|i| dot_columns(w.as_ref(), i, mw.as_ref(), i).max(0.0).sqrt())
+        .fold(0.0, f64::max);
+    let mut b = Mat::<f64>::zeros(p, p);
+    for i in 0..p {
+        for _pass in 0..2 {
+            for k in 0..i {
+                let r = dot_columns(mw.as_ref(), k, w.as_ref(), i);
+                b[(k, i)] += r;
+                subtract_column(w.as_mut(), i, k, r);
+                subtract_column(mw.as_mut(), i, k, r);
+            }
+        }
+        let mut norm = dot_columns(w.as_ref(), i, mw.as_ref(), i).max(0.0).sqrt();
+        b[(i, i)] = norm;
+        if norm > 1e-12 * scale && norm > 0.0 {
+            scale_column(w.as_mut(), i, 1.0 / norm);
+            scale_column(mw.as_mut(), i, 1.0 / norm);
+            continue;
+        }
+        b[(i, i)] = 0.0;
+        let Some((factor, locked, basis, rng)) = replace.as_mut() else {
+            continue;
+        };
+        let previous = MBasis {
+            n,
+            vectors: w
+                .as_ref()
+                .subcols(0, i)
+                .col_iter()
+                .flat_map(|c| c.iter().copied())
+                .collect(),
+            mass_vectors: mw
+                .as_ref()
+                .subcols(0, i)
+                .col_iter()
+                .flat_map(|c| c.iter().copied())
+                .collect(),
+        };
+        let mut attempts = 0;
+        loop {
+            attempts += 1;
+            if attempts > 5 {
+                return Err(EigenError::NotConverged {
+                    detail: "could not find a start vector M-orthogonal to the modes already found"
+                        .into(),
+                });
+            }
+            let random = Mat::<f64>::from_fn(n, 1, |_, _| rng.random_range(-1.0..1.0));
+            let mut v = apply(system, factor, random.as_ref());
+            let before = m_norm(system, v.as_ref());
+            for _pass in 0..2 {
+                locked.orthogonalise(v.as_mut());
+                basis.orthogonalise(v.as_mut());
+                previous.orthogonalise(v.as_mut());
+            }
+            let mv = matmat(&system.mass, &v);
+            norm = dot_columns(v.as_ref(), 0, mv.as_ref(), 0).max(0.0).sqrt();
+            if norm > 1e-10 * before && norm > 0.0 {
+                w.col_mut(i).copy_from(v.col(0));
+                mw.col_mut(i).copy_from(mv.col(0));
+                break;
+            }
+        }
+        scale_column(w.as_mut(), i, 1.0 / norm);
+        scale_column(mw.as_mut(), i, 1.0 / norm);
+    }
+    Ok((w, mw, b))
+}
+
+/// The M-orthonormalisation W = Q B of a well-conditioned block by Cholesky QR, twice
+/// (CholQR2: Yamamoto et al. 2015): G = Wᵀ M W = Rᵀ R, W ← W R⁻¹, all matrix products.
+/// `None` when W is too ill-conditioned for it (a pivot of R below 1e−5 of the largest, i.e.
+/// κ_M(W) ≳ 1e5), and the caller falls back to Gram–Schmidt with column replacement.
+fn cholesky_qr2(w: MatRef<'_, f64>, mw: MatRef<'_, f64>) -> Option<OrthonormalBlock> {
+    let p = w.ncols();
+    let (mut q, mut mq) = (w.to_owned(), mw.to_owned());
+    let mut b = Mat::<f64>::identity(p, p);
+    for _pass in 0..2 {
+        let g = tall_transpose_times(q.as_ref(), mq.as_ref());
+        let g = nalgebra::DMatrix::<f64>::from_fn(p, p, |r, c| 0.5 * (g[(r, c)] + g[(c, r)]));
+        let l = g.cholesky()?.unpack();
+        let pivots: Vec<f64> = (0..p).map(|i| l[(i, i)]).collect();
+        let largest = pivots.iter().copied().fold(0.0, f64::max);
+        let smallest = pivots.iter().copied().fold(f64::INFINITY, f64::min);
+        if !(largest.is_finite() && smallest > 1e-5 * largest) {
+            return None;
+        }
+        // R = Lᵀ; its inverse is upper triangular.
+        let r_inverse = l.transpose().try_inverse()?;
+        let r_inv = Mat::<f64>::from_fn(p, p, |i, j| r_inverse[(i, j)]);
+        let r = Mat::<f64>::from_fn(p, p, |i, j| l[(j, i)]);
+        let (mut q_next, mut mq_next) = (
+            Mat::<f64>::zeros(q.nrows(), p),
+            Mat::<f64>::zeros(q.nrows(), p),
+        );
+        tall_times_add(q_next.as_mut(), q.as_ref(), r_inv.as_ref(), 1.0);
+        tall_times_add(mq_next.as_mut(), mq.as_ref(), r_inv.as_ref(), 1.0);
+        q = q_next;
+        mq = mq_next;
+        b = &r * &b;
+    }
+    Some((q, mq, b))
+}
+
+fn m_norm(system: &SystemMatrices, v: MatRef<'_, f64>) -> f64 {
+    let mv = matmat(&system.mass, &v.to_owned());
+    dot_columns(v, 0, mv.as_ref(), 0).max(0.0).sqrt()
+}
+
+fn dot_columns(a: MatRef<'_, f64>, i: usize, b: MatRef<'_, f64>, k: usize) -> f64 {
+    a.col(i)
+        .iter()
+        .zip(b.col(k).iter())
+        .map(|(x, y)| x * y)
+        .sum()
+}
+
+/// Column i of `a` −= r · column k of `a`.
+fn subtract_column(mut a: MatMut<'_, f64>, i: usize, k: usize, r: f64) {
+    let n = a.nrows();
+    for row in 0..n {
+        let x = a[(row, k)];
+        a[(row, i)] -= r * x;
+    }
+}
+
+fn scale_column(a: MatMut<'_, f64>, i: usize, s: f64) {
+    a.col_mut(i).iter_mut().for_each(|x| *x *= s);
+}
+
+struct RitzPair {
+    eigenvalue: f64,
+    coefficients: Vec<f64>,
+}
+
+/// Converged Ritz pairs of the block-tridiagonal T (diagonal blocks, subdiagonal blocks)
+/// whose next block has the coefficients `last` (p × p).
+fn ritz_pairs(
+    diagonal: &[Mat<f64>],
+    below: &[Mat<f64>],
+    last: &Mat<f64>,
+    shift: f64,
+    tolerance: f64,
+) -> Vec<RitzPair> {
+    let offsets: Vec<usize> = diagonal
+        .iter()
+        .scan(0, |o, d| {
+            let at = *o;
+            *o += d.nrows();
+            Some(at)
+        })
+        .collect();
+    let m: usize = diagonal.iter().map(|d| d.nrows()).sum();
+    let mut t = nalgebra::DMatrix::<f64>::zeros(m, m);
+    for (j, d) in diagonal.iter().enumerate() {
+        let o = offsets[j];
+        for r in 0..d.nrows() {
+            for s in 0..d.ncols() {
+                t[(o + r, o + s)] = d[(r, s)];
+            }
+        }
+        if let Some(b) = below.get(j) {
+            let o1 = offsets[j + 1];
+            for r in 0..b.nrows() {
+                for s in 0..b.ncols() {
+                    t[(o1 + r, o + s)] = b[(r, s)];
+                    t[(o + s, o1 + r)] = b[(r, s)];
+                }
+            }
+        }
+    }
+    let last_offset = *offsets.last().unwrap_or(&0);
+    let p = m - last_offset;
+    let (s, u) = symmetric_eigen(t);
+    let scale = s.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    (0..m)
+        .filter_map(|i| {
+            let theta = s[i];
+            let estimate = (0..last.nrows())
+                .map(|r| {
+                    (0..p)
+                        .filter(|&c| c >= r)
+                        .map(|c| last[(r, c)] * u[(last_offset + c, i)])
+                        .sum::<f64>()
+                        .powi(2)
+                })
+                .sum::<f64>()
+                .sqrt();
+            (theta.abs() > 1e-14 * scale && estimate <= tolerance * theta.abs()).then(|| RitzPair {
+                eigenvalue: shift + 1.0 / theta,
+                coefficients: (0..m).map(|k| u[(k, i)]).collect(),
+            })
+        })
+        .collect()
+}
+
+/// Forms the Ritz vectors Q S of the pairs in one product, M-normalises them and keeps those
+/// whose true residual passes.
+fn accept(
+    system: &SystemMatrices,
+    basis: &MBasis,
+    pairs: &[&RitzPair],
+    steps: usize,
+    limits: &RunLimits,
+) -> LanczosRun {
+    let n = system.size();
+    let m = basis.len();
+    let s = Mat::<f64>::from_fn(m, pairs.len(), |r, c| pairs[c].coefficients[r]);
+    let mut x = Mat::<f64>::zeros(n, pairs.len());
+    tall_times_add(x.as_mut(), basis.matrix(), s.as_ref(), 1.0);
+    let mx = matmat(&system.mass, &x);
+    let kx = matmat(&system.stiffness, &x);
+    let mut keep = Vec::new();
+    let mut residuals = Vec::new();
+    for (c, pair) in pairs.iter().enumerate() {
+        let residual = super::relative_residual(
+            x.col(c).try_as_col_major().expect("contiguous").as_slice(),
+            mx.col(c).try_as_col_major().expect("contiguous").as_slice(),
+            kx.col(c).try_as_col_major().expect("contiguous").as_slice(),
+            pair.eigenvalue,
+            limits.lower.abs(),
+        );
+        if residual.1 <= limits.residual_tolerance {
+            keep.push((c, residual.0));
+            residuals.push(residual.1);
+        }
+    }
+    let vectors = Mat::from_fn(n, keep.len(), |i, c| keep[c].1 * x[(i, keep[c].0)]);
+    let mass_vectors = Mat::from_fn(n, keep.len(), |i, c| keep[c].1 * mx[(i, keep[c].0)]);
+    LanczosRun {
+        values: keep.iter().map(|&(c, _)| pairs[c].eigenvalue).collect(),
+        vectors,
+        mass_vectors,
+        residuals,
+        steps,
+    }
+}

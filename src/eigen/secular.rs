@@ -1,0 +1,407 @@
+//! The secular equation of a low-rank update D + Ũ W̃ᵀ of a diagonal matrix and its
+//! Ehrlich–Aberth solution (the equations are in [`super::low_rank_update`]): the poles d_k,
+//! their rank-one terms T_k = w̃_k ũ_kᵀ, deflation, the vectorised sums of A_i(λ), A_i'(λ) and
+//! the Aberth pair sum, the iteration, and the eigenvectors y of the similar form.
+
+use faer::{c64, MatRef};
+use rayon::prelude::*;
+
+use super::EigenError;
+
+/// Relative coupling ‖ũ_k‖‖w̃_k‖ / max|d| below which a pole is an eigenvalue unchanged.
+const DEFLATION_TOLERANCE: f64 = 4.0 * f64::EPSILON;
+/// An eigenvalue has converged when its Aberth correction is below this times |λ| + max|d|·ε
+/// (the iteration converges cubically, so the eigenvalue is then far more accurate than this).
+const CONVERGENCE_TOLERANCE: f64 = 1e-11;
+/// Aberth sweeps before the update gives up.
+const MAX_SWEEPS: usize = 80;
+
+/// The secular problem D + ŨW̃ᵀ: poles, their rank-one terms T_k = w̃_k ũ_kᵀ and which poles
+/// are deflated.
+pub(super) struct Secular<'a> {
+    poles: &'a [c64],
+    partner: &'a [usize],
+    u_tilde: MatRef<'a, c64>,
+    w_tilde: MatRef<'a, c64>,
+    rank: usize,
+    /// T_k, r × r row-major per pole.
+    terms: Vec<c64>,
+    pub(super) deflated: Vec<bool>,
+    /// The poles that take part (not deflated).
+    active: Vec<usize>,
+    /// The active poles and their terms as separate real and imaginary arrays (padded to a
+    /// multiple of [`LANES`] with poles of zero weight), for the vectorised sums.
+    packed: Packed,
+}
+
+/// Lanes of the vectorised secular sums.
+const LANES: usize = 4;
+
+/// Structure-of-arrays copy of the active poles: `pole_re[j] + i pole_im[j]` is pole
+/// `index[j]`, `term_re[e][j]` its entry e of T_k.
+struct Packed {
+    index: Vec<usize>,
+    pole_re: Vec<f64>,
+    pole_im: Vec<f64>,
+    term_re: Vec<Vec<f64>>,
+    term_im: Vec<Vec<f64>>,
+}
+
+impl Packed {
+    fn new(poles: &[c64], terms: &[c64], active: &[usize], rr: usize) -> Packed {
+        let len = active.len().div_ceil(LANES) * LANES;
+        let radius = poles.iter().map(|d| d.norm()).fold(1.0, f64::max);
+        // Padding poles sit far outside the spectrum and carry no weight.
+        let pole = |j: usize| {
+            active
+                .get(j)
+                .map_or(c64::new(4.0 * radius, 0.0), |&k| poles[k])
+        };
+        let term = |e: usize, j: usize| {
+            active
+                .get(j)
+                .map_or(c64::new(0.0, 0.0), |&k| terms[k * rr + e])
+        };
+        Packed {
+            index: (0..len)
+                .map(|j| active.get(j).copied().unwrap_or(usize::MAX))
+                .collect(),
+            pole_re: (0..len).map(|j| pole(j).re).collect(),
+            pole_im: (0..len).map(|j| pole(j).im).collect(),
+            term_re: (0..rr)
+                .map(|e| (0..len).map(|j| term(e, j).re).collect())
+                .collect(),
+            term_im: (0..rr)
+                .map(|e| (0..len).map(|j| term(e, j).im).collect())
+                .collect(),
+        }
+    }
+
+    /// The current eigenvalue of each packed pole (padding: its pole), as real and imaginary
+    /// arrays.
+    fn roots(&self, roots: &[c64]) -> (Vec<f64>, Vec<f64>) {
+        self.index
+            .iter()
+            .enumerate()
+            .map(|(j, &k)| match roots.get(k) {
+                Some(v) => (v.re, v.im),
+                None => (self.pole_re[j] + 1.0, self.pole_im[j]),
+            })
+            .unzip()
+    }
+}
+
+impl<'a> Secular<'a> {
+    pub(super) fn new(
+        poles: &'a [c64],
+        partner: &'a [usize],
+        u_tilde: MatRef<'a, c64>,
+        w_tilde: MatRef<'a, c64>,
+    ) -> Secular<'a> {
+        let (n, r) = (poles.len(), u_tilde.ncols());
+        let radius = poles
+            .iter()
+            .map(|d| d.norm())
+            .fold(f64::MIN_POSITIVE, f64::max);
+        let mut terms = vec![c64::new(0.0, 0.0); n * r * r];
+        let mut deflated = vec![false; n];
+        for k in 0..n {
+            let (mut nu, mut nw) = (0.0, 0.0);
+            for a in 0..r {
+                nu += u_tilde[(k, a)].norm_sqr();
+                nw += w_tilde[(k, a)].norm_sqr();
+                for b in 0..r {
+                    terms[(k * r + a) * r + b] = w_tilde[(k, a)] * u_tilde[(k, b)];
+                }
+            }
+            deflated[k] = (nu * nw).sqrt() <= DEFLATION_TOLERANCE * radius;
+        }
+        let active: Vec<usize> = (0..n).filter(|&k| !deflated[k]).collect();
+        let packed = Packed::new(poles, &terms, &active, r * r);
+        Secular {
+            packed,
+            poles,
+            partner,
+            u_tilde,
+            w_tilde,
+            rank: r,
+            terms,
+            deflated,
+            active,
+        }
+    }
+
+    /// A_i(λ) and A_i'(λ) (r × r, row-major) and, given the current eigenvalues (packed, see
+    /// [`Packed::roots`]), the Aberth pair sum Σ_{k≠i} (d_k − λ_k)/((λ_i − d_k)(λ_i − λ_k)),
+    /// over the active poles, in [`LANES`] independent partial sums.
+    fn sums(
+        &self,
+        i: usize,
+        lambda: c64,
+        roots: Option<(&[f64], &[f64])>,
+    ) -> (Vec<c64>, Vec<c64>, c64) {
+        let rr = self.rank * self.rank;
+        let pk = &self.packed;
+        let mut a = vec![[[0.0f64; LANES]; 2]; rr];
+        let mut da = vec![[[0.0f64; LANES]; 2]; rr];
+        let mut pair = [[0.0f64; LANES]; 2];
+        let (lr, li) = (lambda.re, lambda.im);
+        for base in (0..pk.index.len()).step_by(LANES) {
+            let mut p = [[0.0f64; LANES]; 2];
+            for l in 0..LANES {
+                let j = base + l;
+                // d_k − λ, and (with the eigenvalues) λ − λ_k: one reciprocal of their product
+                // gives p = 1/(d_k − λ) and the pair term.
+                let (tr, ti) = (pk.pole_re[j] - lr, pk.pole_im[j] - li);
+                let skip = pk.index[j] == i;
+                let (pr, pi) = match roots {
+                    Some((root_re, root_im)) => {
+                        let (gr, gi) = (lr - root_re[j], li - root_im[j]);
+                        let (qr, qi) = (tr * gr - ti * gi, tr * gi + ti * gr);
+                        let scale = 1.0 / (qr * qr + qi * qi);
+                        let (ir, ii) = (qr * scale, -qi * scale);
+                        let (or, oi) = (pk.pole_re[j] - root_re[j], pk.pole_im[j] - root_im[j]);
+                        let degenerate = gr == 0.0 && gi == 0.0;
+                        if !(skip || degenerate) {
+                            pair[0][l] -= or * ir - oi * ii;
+                            pair[1][l] -= or * ii + oi * ir;
+                        }
+                        if degenerate {
+                            let scale = 1.0 / (tr * tr + ti * ti);
+                            (tr * scale, -ti * scale)
+                        } else {
+                            (gr * ir - gi * ii, gr * ii + gi * ir)
+                        }
+                    }
+                    None => {
+                        let scale = 1.0 / (tr * tr + ti * ti);
+                        (tr * scale, -ti * scale)
+                    }
+                };
+                if !skip {
+                    p[0][l] = pr;
+                    p[1][l] = pi;
+                }
+            }
+            let mut p2 = [[0.0f64; LANES]; 2];
+            for l in 0..LANES {
+                p2[0][l] = p[0][l] * p[0][l] - p[1][l] * p[1][l];
+                p2[1][l] = 2.0 * p[0][l] * p[1][l];
+            }
+            for e in 0..rr {
+                let (t_re, t_im) = (
+                    &pk.term_re[e][base..base + LANES],
+                    &pk.term_im[e][base..base + LANES],
+                );
+                for l in 0..LANES {
+                    a[e][0][l] += t_re[l] * p[0][l] - t_im[l] * p[1][l];
+                    a[e][1][l] += t_re[l] * p[1][l] + t_im[l] * p[0][l];
+                    da[e][0][l] += t_re[l] * p2[0][l] - t_im[l] * p2[1][l];
+                    da[e][1][l] += t_re[l] * p2[1][l] + t_im[l] * p2[0][l];
+                }
+            }
+        }
+        let total =
+            |lanes: &[[f64; LANES]; 2]| c64::new(lanes[0].iter().sum(), lanes[1].iter().sum());
+        let mut a: Vec<c64> = a.iter().map(total).collect();
+        for d in 0..self.rank {
+            a[d * self.rank + d] += c64::new(1.0, 0.0);
+        }
+        (a, da.iter().map(total).collect(), total(&pair))
+    }
+
+    /// The Aberth correction of eigenvalue i at λ.
+    fn correction(&self, i: usize, lambda: c64, roots: (&[f64], &[f64])) -> Option<c64> {
+        let r = self.rank;
+        let (a, da, pair) = self.sums(i, lambda, Some(roots));
+        let a_inv = small_inverse(&a, r)?;
+        let ui: Vec<c64> = (0..r).map(|b| self.u_tilde[(i, b)]).collect();
+        let wi: Vec<c64> = (0..r).map(|b| self.w_tilde[(i, b)]).collect();
+        let x = small_matvec(&a_inv, &wi, r);
+        let yt = small_vecmat(&ui, &a_inv, r);
+        let q = self.poles[i] - lambda + dot(&ui, &x);
+        let dq = c64::new(-1.0, 0.0) - dot(&yt, &small_matvec(&da, &x, r));
+        let trace: c64 = (0..r)
+            .map(|a_| {
+                (0..r)
+                    .map(|b| a_inv[a_ * r + b] * da[b * r + a_])
+                    .sum::<c64>()
+            })
+            .sum();
+        if q == c64::new(0.0, 0.0) {
+            return Some(c64::new(0.0, 0.0));
+        }
+        let denominator = trace + dq / q + pair;
+        let step = denominator.inv();
+        step.is_finite().then_some(step)
+    }
+
+    /// All eigenvalues (paired with the poles) and the number of sweeps: first with the
+    /// members of each complex pair tied as conjugates (half the work), and when that does
+    /// not converge (a pair splitting into two real eigenvalues) with every eigenvalue free.
+    pub(super) fn roots(&self, radius: f64) -> Result<(Vec<c64>, usize), EigenError> {
+        self.aberth(radius, true)
+            .or_else(|_| self.aberth(radius, false))
+    }
+
+    /// The Aberth iteration; `tied`: iterate only one member of each conjugate pair.
+    fn aberth(&self, radius: f64, tied: bool) -> Result<(Vec<c64>, usize), EigenError> {
+        let n = self.poles.len();
+        let r = self.rank;
+        // Start at the first-order shifts; a real pole starts a little off the real axis
+        // (alternating sides) so that two real eigenvalues can meet and leave it as a pair.
+        let mut roots: Vec<c64> = (0..n)
+            .map(|k| {
+                if self.deflated[k] {
+                    return self.poles[k];
+                }
+                let first_order: c64 = (0..r).map(|a| self.terms[(k * r + a) * r + a]).sum();
+                let mut start = self.poles[k] + first_order;
+                if self.partner[k] == k {
+                    let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+                    start.im += side * 1e-8 * radius;
+                }
+                start
+            })
+            .collect();
+        let mut pending: Vec<usize> = self
+            .active
+            .iter()
+            .copied()
+            .filter(|&k| !tied || self.partner[k] >= k)
+            .collect();
+        for sweep in 1..=MAX_SWEEPS {
+            let packed = self.packed.roots(&roots);
+            let steps: Vec<(usize, Option<c64>)> = pending
+                .par_iter()
+                .map(|&i| (i, self.correction(i, roots[i], (&packed.0, &packed.1))))
+                .collect();
+            let mut still = Vec::new();
+            for (i, step) in steps {
+                let step = step.ok_or_else(|| EigenError::NotConverged {
+                    detail: format!(
+                        "the secular equation is singular at λ = {:.6e} {:+.6e}i",
+                        roots[i].re, roots[i].im
+                    ),
+                })?;
+                let value = roots[i] - step;
+                roots[i] = value;
+                if tied && self.partner[i] != i {
+                    roots[self.partner[i]] = value.conj();
+                }
+                if step.norm() > CONVERGENCE_TOLERANCE * (value.norm() + f64::EPSILON * radius) {
+                    still.push(i);
+                }
+            }
+            if still.is_empty() {
+                return Ok((roots, sweep));
+            }
+            pending = still;
+        }
+        Err(EigenError::NotConverged {
+            detail: format!(
+                "the secular (Aberth) iteration left {} eigenvalues unconverged after {MAX_SWEEPS} sweeps",
+                pending.len()
+            ),
+        })
+    }
+
+    /// Eigenvector y of D + ŨW̃ᵀ for eigenvalue i at λ: y_i = 1 and, with s = A_i(λ)⁻¹ w̃_i,
+    /// y_k = −ũ_kᵀs/(d_k − λ) (zero on deflated poles).
+    pub(super) fn eigenvector(&self, i: usize, lambda: c64) -> Vec<c64> {
+        let (n, r) = (self.poles.len(), self.rank);
+        let mut y = vec![c64::new(0.0, 0.0); n];
+        y[i] = c64::new(1.0, 0.0);
+        if self.deflated[i] {
+            return y;
+        }
+        let (a, _, _) = self.sums(i, lambda, None);
+        let Some(a_inv) = small_inverse(&a, r) else {
+            return y;
+        };
+        let wi: Vec<c64> = (0..r).map(|b| self.w_tilde[(i, b)]).collect();
+        let s = small_matvec(&a_inv, &wi, r);
+        for &k in &self.active {
+            if k != i {
+                let mut us = c64::new(0.0, 0.0);
+                for (b, sb) in s.iter().enumerate() {
+                    us += self.u_tilde[(k, b)] * sb;
+                }
+                y[k] = -us / (self.poles[k] - lambda);
+            }
+        }
+        y
+    }
+
+    /// ‖(D − λ)y + Ũ(W̃ᵀy)‖ / ‖y‖.
+    pub(super) fn residual(&self, y: &[c64], lambda: c64) -> f64 {
+        let r = self.rank;
+        let wy: Vec<c64> = (0..r)
+            .map(|a| (0..y.len()).map(|k| self.w_tilde[(k, a)] * y[k]).sum())
+            .collect();
+        let residual: f64 = (0..y.len())
+            .map(|k| {
+                let mut uw = c64::new(0.0, 0.0);
+                for (b, wb) in wy.iter().enumerate() {
+                    uw += self.u_tilde[(k, b)] * wb;
+                }
+                ((self.poles[k] - lambda) * y[k] + uw).norm_sqr()
+            })
+            .sum();
+        let norm: f64 = y.iter().map(|v| v.norm_sqr()).sum();
+        (residual / norm.max(f64::MIN_POSITIVE)).sqrt()
+    }
+}
+
+fn dot(a: &[c64], b: &[c64]) -> c64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// M x for a row-major r × r M.
+fn small_matvec(m: &[c64], x: &[c64], r: usize) -> Vec<c64> {
+    (0..r).map(|a| dot(&m[a * r..(a + 1) * r], x)).collect()
+}
+
+/// xᵀ M for a row-major r × r M.
+fn small_vecmat(x: &[c64], m: &[c64], r: usize) -> Vec<c64> {
+    (0..r)
+        .map(|b| (0..r).map(|a| x[a] * m[a * r + b]).sum())
+        .collect()
+}
+
+/// Inverse of a small row-major r × r matrix (Gauss–Jordan with partial pivoting); None when
+/// singular.
+fn small_inverse(m: &[c64], r: usize) -> Option<Vec<c64>> {
+    let mut a = m.to_vec();
+    let mut inv = vec![c64::new(0.0, 0.0); r * r];
+    for d in 0..r {
+        inv[d * r + d] = c64::new(1.0, 0.0);
+    }
+    for col in 0..r {
+        let pivot =
+            (col..r).max_by(|&x, &y| a[x * r + col].norm().total_cmp(&a[y * r + col].norm()))?;
+        if a[pivot * r + col].norm() == 0.0 {
+            return None;
+        }
+        for j in 0..r {
+            a.swap(col * r + j, pivot * r + j);
+            inv.swap(col * r + j, pivot * r + j);
+        }
+        let scale = a[col * r + col].inv();
+        for j in 0..r {
+            a[col * r + j] *= scale;
+            inv[col * r + j] *= scale;
+        }
+        for row in 0..r {
+            if row != col {
+                let factor = a[row * r + col];
+                for j in 0..r {
+                    let (aj, ij) = (a[col * r + j], inv[col * r + j]);
+                    a[row * r + j] -= factor * aj;
+                    inv[row * r + j] -= factor * ij;
+                }
+            }
+        }
+    }
+    Some(inv)
+}
