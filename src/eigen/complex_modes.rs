@@ -235,12 +235,22 @@ pub fn is_real(lambda: c64, scale: f64) -> bool {
     lambda.im.abs() <= 1e-10 * scale
 }
 
+/// f = Im λ / 2π (Hz) of an eigenvalue λ.
+pub fn frequency_hz(lambda: c64) -> f64 {
+    lambda.im / (2.0 * std::f64::consts::PI)
+}
+
+/// ξ = −2 Re λ / Im λ of an eigenvalue λ (Im λ > 0).
+pub fn damping_ratio(lambda: c64) -> f64 {
+    -2.0 * lambda.re / lambda.im
+}
+
 /// The mode of eigenvalue λ (Im λ > 0) with displacement part `coordinates`.
 pub fn oscillatory_mode(lambda: c64, coordinates: Vec<c64>) -> ComplexMode {
     ComplexMode {
         eigenvalue: lambda,
-        frequency_hz: lambda.im / (2.0 * std::f64::consts::PI),
-        damping_ratio: -2.0 * lambda.re / lambda.im,
+        frequency_hz: frequency_hz(lambda),
+        damping_ratio: damping_ratio(lambda),
         shape: normalised(coordinates.clone()),
         coordinates,
     }

@@ -152,11 +152,6 @@ impl Diagonalised {
         })
     }
 
-    /// The eigenvalues d_k of A₀.
-    pub fn values(&self) -> &[c64] {
-        &self.values
-    }
-
     /// ‖V⁻¹A₀V − D‖_max / max|d_k|: how far the decomposition can be trusted.
     pub fn similarity_residual(&self) -> f64 {
         self.similarity_residual
@@ -201,8 +196,14 @@ impl Diagonalised {
             )));
         }
         let u_tilde = self.project_left(u);
-        let secular = Secular::new(&self.values, &self.partner, u_tilde.as_ref(), w_tilde);
-        let (values, sweeps) = secular.roots(self.spectral_radius)?;
+        let secular = Secular::new(
+            &self.values,
+            &self.partner,
+            u_tilde.as_ref(),
+            w_tilde,
+            self.spectral_radius,
+        );
+        let (values, sweeps) = secular.roots()?;
         let power_sum_errors = self.power_sum_errors(u, w, &values);
         if power_sum_errors
             .iter()
@@ -219,21 +220,28 @@ impl Diagonalised {
             vectors: vector_indices,
             checked,
         } = select(&values);
-        let mut y = Mat::<c64>::zeros(n, vector_indices.len());
-        for (c, &i) in vector_indices.iter().enumerate() {
-            for (k, v) in secular.eigenvector(i, values[i]).into_iter().enumerate() {
-                y[(k, c)] = v;
-            }
-        }
         // The residual check covers every eigenpair in `checked`, whichever vectors are kept,
-        // so that it does not depend on what the caller needed.
-        let worst = checked
+        // so that it does not depend on what the caller needed; the kept vectors are those
+        // checked ones (and formed once), plus any the caller did not ask to check.
+        let checked: Vec<(usize, Vec<c64>, f64)> = checked
             .par_iter()
             .map(|&i| {
                 let vector = secular.eigenvector(i, values[i]);
-                secular.residual(&vector, values[i]) / self.spectral_radius
+                let residual = secular.residual(&vector, values[i]) / self.spectral_radius;
+                (i, vector, residual)
             })
-            .reduce(|| 0.0, f64::max);
+            .collect();
+        let worst = checked.iter().map(|c| c.2).fold(0.0, f64::max);
+        let mut y = Mat::<c64>::zeros(n, vector_indices.len());
+        for (c, &i) in vector_indices.iter().enumerate() {
+            let vector = match checked.iter().find(|(k, _, _)| *k == i) {
+                Some((_, vector, _)) => vector.clone(),
+                None => secular.eigenvector(i, values[i]),
+            };
+            for (k, v) in vector.into_iter().enumerate() {
+                y[(k, c)] = v;
+            }
+        }
         let vectors = self.right.subrows(rows.start, rows.len()) * &y;
         Ok(UpdatedEigen {
             values,

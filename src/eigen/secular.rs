@@ -24,6 +24,8 @@ pub(super) struct Secular<'a> {
     u_tilde: MatRef<'a, c64>,
     w_tilde: MatRef<'a, c64>,
     rank: usize,
+    /// max|d_k|, the scale of the tolerances.
+    radius: f64,
     /// T_k, r × r row-major per pole.
     terms: Vec<c64>,
     pub(super) deflated: Vec<bool>,
@@ -48,9 +50,8 @@ struct Packed {
 }
 
 impl Packed {
-    fn new(poles: &[c64], terms: &[c64], active: &[usize], rr: usize) -> Packed {
+    fn new(poles: &[c64], terms: &[c64], active: &[usize], rr: usize, radius: f64) -> Packed {
         let len = active.len().div_ceil(LANES) * LANES;
-        let radius = poles.iter().map(|d| d.norm()).fold(1.0, f64::max);
         // Padding poles sit far outside the spectrum and carry no weight.
         let pole = |j: usize| {
             active
@@ -97,12 +98,9 @@ impl<'a> Secular<'a> {
         partner: &'a [usize],
         u_tilde: MatRef<'a, c64>,
         w_tilde: MatRef<'a, c64>,
+        radius: f64,
     ) -> Secular<'a> {
         let (n, r) = (poles.len(), u_tilde.ncols());
-        let radius = poles
-            .iter()
-            .map(|d| d.norm())
-            .fold(f64::MIN_POSITIVE, f64::max);
         let mut terms = vec![c64::new(0.0, 0.0); n * r * r];
         let mut deflated = vec![false; n];
         for k in 0..n {
@@ -117,7 +115,7 @@ impl<'a> Secular<'a> {
             deflated[k] = (nu * nw).sqrt() <= DEFLATION_TOLERANCE * radius;
         }
         let active: Vec<usize> = (0..n).filter(|&k| !deflated[k]).collect();
-        let packed = Packed::new(poles, &terms, &active, r * r);
+        let packed = Packed::new(poles, &terms, &active, r * r, radius);
         Secular {
             packed,
             poles,
@@ -125,6 +123,7 @@ impl<'a> Secular<'a> {
             u_tilde,
             w_tilde,
             rank: r,
+            radius,
             terms,
             deflated,
             active,
@@ -239,14 +238,13 @@ impl<'a> Secular<'a> {
     /// All eigenvalues (paired with the poles) and the number of sweeps: first with the
     /// members of each complex pair tied as conjugates (half the work), and when that does
     /// not converge (a pair splitting into two real eigenvalues) with every eigenvalue free.
-    pub(super) fn roots(&self, radius: f64) -> Result<(Vec<c64>, usize), EigenError> {
-        self.aberth(radius, true)
-            .or_else(|_| self.aberth(radius, false))
+    pub(super) fn roots(&self) -> Result<(Vec<c64>, usize), EigenError> {
+        self.aberth(true).or_else(|_| self.aberth(false))
     }
 
     /// The Aberth iteration; `tied`: iterate only one member of each conjugate pair.
-    fn aberth(&self, radius: f64, tied: bool) -> Result<(Vec<c64>, usize), EigenError> {
-        let n = self.poles.len();
+    fn aberth(&self, tied: bool) -> Result<(Vec<c64>, usize), EigenError> {
+        let (n, radius) = (self.poles.len(), self.radius);
         let r = self.rank;
         // Start at the first-order shifts; a real pole starts a little off the real axis
         // (alternating sides) so that two real eigenvalues can meet and leave it as a pair.

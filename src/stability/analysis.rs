@@ -20,7 +20,7 @@ use super::contact::{creep_direction, WheelContact};
 use super::model::{build_stability_model, NormalForceSource, StabilityModel};
 use super::operating_point::{OperatingPoint, WheelInput};
 use super::synthesis::{synthesized_modes, SynthesisSummary};
-use crate::eigen::complex_modes::normalised;
+use crate::eigen::complex_modes::{damping_ratio, normalised};
 use crate::eigen::sparse_ops::matmat;
 use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
@@ -316,7 +316,7 @@ impl PreparedAnalysis {
         let band = &self.config.solver;
         let threshold = band.unstable_below;
         let select = |eigenvalues: &[c64]| -> Vec<bool> {
-            let xi: Vec<f64> = eigenvalues.iter().map(|l| -2.0 * l.re / l.im).collect();
+            let xi: Vec<f64> = eigenvalues.iter().map(|&l| damping_ratio(l)).collect();
             let least = xi.iter().copied().min_by(f64::total_cmp);
             xi.iter()
                 .map(|&x| scope == ShareScope::AllModes || x < threshold || Some(x) == least)

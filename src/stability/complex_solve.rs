@@ -13,14 +13,16 @@
 use faer::{c64, Mat, MatRef};
 
 use super::config::ComplexModeMethod;
-use crate::eigen::complex_modes::{companion_modes, Companion};
+use crate::eigen::complex_modes::{companion_modes, damping_ratio, frequency_hz, Companion};
 use crate::eigen::low_rank_update::{Diagonalised, Selection};
 use crate::eigen::real_schur::real_eigen;
 use crate::eigen::ComplexMode;
 
 /// Similarity residual ‖V⁻¹A₀V − D‖/max|d| above which the friction-free decomposition is not
-/// used (the dense solve's own eigenvector residuals are ~1e−11).
-const SIMILARITY_TOLERANCE: f64 = 1e-6;
+/// used. An eigenvalue moves by up to about this × max|d|, so ξ of a mode at ω by up to
+/// 2 × this × max|d|/ω: 1e−8 keeps that below 1e−6 for the default band (ω_max/ω_min ≈ 36).
+/// Measured: 5e−11 on the small test model, 3e−9 at the defaults.
+const SIMILARITY_TOLERANCE: f64 = 1e-8;
 
 /// One contact's friction term c h gᵀ in modal coordinates; its g is the prepared normal.
 #[derive(Debug, Clone, Copy)]
@@ -45,12 +47,12 @@ pub struct BandMode {
 }
 
 impl BandMode {
-    /// The mode of eigenvalue λ (f and ξ as [`crate::eigen::complex_modes`] defines them).
+    /// The mode of eigenvalue λ.
     fn new(eigenvalue: c64, coordinates: Option<Vec<c64>>) -> BandMode {
         BandMode {
             eigenvalue,
-            frequency_hz: eigenvalue.im / (2.0 * std::f64::consts::PI),
-            damping_ratio: -2.0 * eigenvalue.re / eigenvalue.im,
+            frequency_hz: frequency_hz(eigenvalue),
+            damping_ratio: damping_ratio(eigenvalue),
             coordinates,
         }
     }
@@ -320,8 +322,7 @@ impl FrictionFreeSpectrum {
             Mat::<f64>::from_fn(states.len(), terms.len(), |i, j| u_full[(states[i], j)])
         };
         let (u, u_passive) = (pick(&self.active), pick(&self.passive));
-        let frequency = |l: &c64| l.im / (2.0 * std::f64::consts::PI);
-        let band = |l: &c64| l.im > 0.0 && in_band(frequency(l));
+        let band = |l: &c64| l.im > 0.0 && in_band(frequency_hz(*l));
         let passive_in_band: Vec<usize> = (0..self.passive_modes.len())
             .filter(|&k| band(&self.passive_modes[k].0))
             .collect();
