@@ -6,11 +6,18 @@
 //! (what an FMU step or a sweep point outputs). Prints one row per state: the three times, the
 //! least ξ of each solve, and the largest differences in ξ and f over the band.
 //!
-//! `cargo run --release --example bench_reanalysis [-- --quick | --short] [--repeat N]`
-//! (`--quick`: the small test model and four states; `--short`: the default model and six
-//! states; `--repeat N`: also analyse one state N times and print the median and fastest).
+//! With `--normal-forces` it then changes the normal forces on the prepared basis (given ones
+//! scaled, and the equilibrium's as μ and α move) and compares each with a rebuild of the model
+//! at that point (a new [`PreparedAnalysis`]): the times, and the largest differences in ξ and f.
+//!
+//! `cargo run --release --example bench_reanalysis [-- --quick | --short] [--repeat N]
+//! [--normal-forces]` (`--quick`: the small test model and four states; `--short`: the default
+//! model and six states; `--repeat N`: also analyse one state N times and print the median and
+//! fastest).
 
 use std::time::Instant;
+
+use faer::c64;
 
 use corrugation::stability::config::ComplexModeMethod;
 use corrugation::stability::{
@@ -19,6 +26,30 @@ use corrugation::stability::{
 
 /// The small model of the tests (2.4 m of track, 16-segment wheelset, band to 1 kHz).
 const QUICK_CONFIG: &str = "[track]\ntrack_length_m = 2.4\n[rail_mesh]\nfine_length_m = 0.05\ncoarse_length_m = 0.15\n[wheelset]\nn_theta = 16\nelement_size_m = 0.04\naxle_element_length_m = 0.1\n[solver]\nf_max_hz = 1000.0\nf_extract_hz = 1500.0\n";
+
+/// Largest |Δξ| and |Δf|/f over the lightly damped modes (ξ < 0.05, where instability is
+/// decided) of `reference`, each matched to the mode of `a` with the nearest eigenvalue.
+fn lightly_damped_differences(a: &StabilityReport, reference: &StabilityReport) -> (f64, f64) {
+    let lambda =
+        |m: &corrugation::stability::ModeReport| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+    reference
+        .modes
+        .iter()
+        .filter(|m| m.damping_ratio < 0.05)
+        .fold((0.0, 0.0), |(dx, df), y| {
+            let Some(x) = a.modes.iter().min_by(|p, q| {
+                (lambda(p) - lambda(y))
+                    .norm()
+                    .total_cmp(&(lambda(q) - lambda(y)).norm())
+            }) else {
+                return (f64::INFINITY, f64::INFINITY);
+            };
+            (
+                f64::max(dx, (x.damping_ratio - y.damping_ratio).abs()),
+                f64::max(df, (x.frequency_hz - y.frequency_hz).abs() / y.frequency_hz),
+            )
+        })
+}
 
 /// Largest |Δξ| and |Δf|/f between two reports' modes (matched in order; counts must agree).
 fn differences(a: &StabilityReport, b: &StabilityReport) -> (f64, f64) {
@@ -82,8 +113,8 @@ fn main() {
             }
         }
     }
-    println!("| μ | α (°) | low-wheel long. sign | dense (ms) | update, all shares (ms) | update, outputs' shares (ms) | ξ_min dense | ξ_min update | max Δξ | max Δf/f | update solver |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| μ | α (°) | low-wheel long. sign | dense (ms) | update, all shares (ms) | update, outputs' shares (ms) | ξ_min dense | ξ_min update | max Δξ | max Δf/f | max Δξ (ξ < 0.05) | update solver |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut worst = (0.0f64, 0.0f64);
     let mut times = (Vec::new(), Vec::new(), Vec::new());
     for (mu, state) in &states {
@@ -100,12 +131,13 @@ fn main() {
         let outputs_ms = 1e3 * t.elapsed().as_secs_f64();
         assert_eq!(differences(&outputs, &updated), (0.0, 0.0));
         let (dxi, df) = differences(&updated, &reference);
+        let (dxi_light, _) = lightly_damped_differences(&updated, &reference);
         worst = (worst.0.max(dxi), worst.1.max(df));
         times.0.push(dense_ms);
         times.1.push(update_ms);
         times.2.push(outputs_ms);
         println!(
-            "| {mu} | {} | {} | {dense_ms:.0} | {update_ms:.1} | {outputs_ms:.1} | {:.6} | {:.6} | {dxi:.1e} | {df:.1e} | {} |",
+            "| {mu} | {} | {} | {dense_ms:.0} | {update_ms:.1} | {outputs_ms:.1} | {:.6} | {:.6} | {dxi:.1e} | {df:.1e} | {dxi_light:.1e} | {} |",
             state.high.traction_angle_deg,
             state.low.longitudinal_creep_sign,
             reference.min_damping_ratio,
@@ -134,6 +166,9 @@ fn main() {
             samples[0]
         );
     }
+    if std::env::args().any(|a| a == "--normal-forces") {
+        normal_force_states(&config, &op, &fast);
+    }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
@@ -146,5 +181,57 @@ fn main() {
         median(&mut times.2),
         worst.0,
         worst.1
+    );
+}
+
+/// Normal-force changes on the prepared basis against rebuilds at the same points.
+fn normal_force_states(config: &StabilityConfig, op: &OperatingPoint, fast: &PreparedAnalysis) {
+    let mut states = Vec::new();
+    for (high, low) in [(0.8, 0.8), (1.25, 0.9), (0.6, 1.4)] {
+        let mut state = *op;
+        state.high.normal_force_n = op.high.normal_force_n.map(|n| n * high);
+        state.low.normal_force_n = op.low.normal_force_n.map(|n| n * low);
+        states.push((0.3, state, format!("given × {high}/{low}")));
+    }
+    for (mu, alpha) in [(0.3, 0.0), (0.5, 45.0)] {
+        let mut state = *op;
+        state.high.normal_force_n = None;
+        state.low.normal_force_n = None;
+        state.high.traction_angle_deg = alpha;
+        state.low.traction_angle_deg = alpha;
+        states.push((mu, state, "equilibrium".to_string()));
+    }
+    println!("\nNormal-force changes on the prepared basis against a rebuild:");
+    println!("| μ | α (°) | normal forces | N high, low (kN) | update (ms) | rebuild (s) | ξ_min update | ξ_min rebuild | max Δξ (ξ < 0.05) | max Δf/f (ξ < 0.05) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let mut worst = (0.0f64, 0.0f64);
+    for (mu, state, what) in &states {
+        let mut state_config = config.clone();
+        state_config.mu = *mu;
+        assert!(fast.reusable_for(&state_config, state), "{what}: reusable");
+        let t = Instant::now();
+        let updated = fast
+            .analyse_with(*mu, state, ShareScope::UnstableAndLeastDamped)
+            .expect("update");
+        let update_ms = 1e3 * t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let rebuilt = PreparedAnalysis::new(&state_config, state, &mut |_| {})
+            .and_then(|p| p.analyse_with(*mu, state, ShareScope::UnstableAndLeastDamped))
+            .expect("rebuild");
+        let rebuild_s = t.elapsed().as_secs_f64();
+        let (dxi, df) = lightly_damped_differences(&updated, &rebuilt);
+        worst = (worst.0.max(dxi), worst.1.max(df));
+        println!(
+            "| {mu} | {} | {what} | {:.1}, {:.1} | {update_ms:.1} | {rebuild_s:.1} | {:.6} | {:.6} | {dxi:.1e} | {df:.1e} |",
+            state.high.traction_angle_deg,
+            1e-3 * updated.contacts[0].input.normal_force_n,
+            1e-3 * updated.contacts[1].input.normal_force_n,
+            updated.min_damping_ratio,
+            rebuilt.min_damping_ratio,
+        );
+    }
+    println!(
+        "worst against the rebuilds (modes with ξ < 0.05): |Δξ| {:.1e}, |Δf|/f {:.1e}",
+        worst.0, worst.1
     );
 }

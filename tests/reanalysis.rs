@@ -3,8 +3,9 @@
 
 use corrugation::stability::config::ComplexModeMethod;
 use corrugation::stability::{
-    OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
+    ModeReport, OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
 };
+use faer::c64;
 
 fn small_config() -> StabilityConfig {
     StabilityConfig::from_toml_str(
@@ -30,6 +31,10 @@ fn states() -> Vec<(f64, OperatingPoint)> {
     states
 }
 
+/// Every mode within 1e−9 (f relative, ξ absolute); the heavily damped ones (ξ ≥ 0.05) within
+/// 1e−8 × ξ: among them are clusters of nearly equal track-mode eigenvalues (three sleeper modes
+/// at 84.5 Hz, ξ ≈ 0.45) whose eigenvectors are ill-conditioned, so both solves carry errors
+/// of that order there (docs/numerics.md, *Clusters*).
 fn assert_same_modes(fast: &StabilityReport, dense: &StabilityReport, what: &str) {
     assert_eq!(fast.modes.len(), dense.modes.len(), "{what}: mode count");
     for (a, b) in fast.modes.iter().zip(&dense.modes) {
@@ -39,8 +44,13 @@ fn assert_same_modes(fast: &StabilityReport, dense: &StabilityReport, what: &str
             a.frequency_hz,
             b.frequency_hz
         );
+        let tolerance = if b.damping_ratio < 0.05 {
+            1e-9
+        } else {
+            1e-8 * b.damping_ratio
+        };
         assert!(
-            (a.damping_ratio - b.damping_ratio).abs() <= 1e-9,
+            (a.damping_ratio - b.damping_ratio).abs() <= tolerance,
             "{what}: ξ {} vs dense {} at {} Hz",
             a.damping_ratio,
             b.damping_ratio,
@@ -140,4 +150,82 @@ fn complex_mode_method_is_a_solver_setting() {
         error.contains("complex_modes") || error.contains("qr"),
         "{error}"
     );
+}
+
+/// Normal forces changed on the prepared basis (given ones scaled, and the equilibrium's as μ
+/// and α move) against a rebuild of the model at each point. The two differ by the truncation
+/// of their real-mode bases (modes to f_extract and the contacts' residual modes), not by the
+/// low-rank algebra: the verdict's ξ_min agrees within 1e−6, the lightly damped modes within
+/// 1e−5 (docs/numerics.md).
+#[test]
+fn normal_force_changes_on_the_prepared_basis_match_a_rebuild() {
+    let config = small_config();
+    let base = OperatingPoint::paper_fig4();
+    let prepared = PreparedAnalysis::new(&config, &base, &mut |_| {}).expect("prepared analysis");
+    let mut cases = Vec::new();
+    for (high, low) in [(60_000.0, 95_000.0), (120_000.0, 50_000.0)] {
+        let mut op = base;
+        op.high.normal_force_n = Some(high);
+        op.low.normal_force_n = Some(low);
+        cases.push((0.3, op));
+    }
+    let mut op = base;
+    op.high.traction_angle_deg = 45.0;
+    op.low.traction_angle_deg = 45.0;
+    cases.push((0.5, op));
+    for (mu, op) in &cases {
+        let mut point_config = config.clone();
+        point_config.mu = *mu;
+        assert!(prepared.reusable_for(&point_config, op));
+        let fast = prepared
+            .analyse_with(*mu, op, ShareScope::UnstableAndLeastDamped)
+            .expect("re-analysis");
+        assert!(fast.solve.complex_solver.starts_with("low_rank_update"));
+        assert!(fast.solve.residual_modes > 0);
+        let rebuilt = PreparedAnalysis::new(&point_config, op, &mut |_| {})
+            .and_then(|p| p.analyse_with(*mu, op, ShareScope::UnstableAndLeastDamped))
+            .expect("rebuild");
+        let what = format!(
+            "μ {mu}, N {:.0}/{:.0} N",
+            rebuilt.contacts[0].input.normal_force_n, rebuilt.contacts[1].input.normal_force_n
+        );
+        for (a, b) in fast.contacts.iter().zip(&rebuilt.contacts) {
+            assert_eq!(a.input, b.input, "{what}: the same contact inputs");
+            assert_eq!(a.normal_stiffness_n_per_m, b.normal_stiffness_n_per_m);
+        }
+        assert_eq!(fast.normal_force_source, rebuilt.normal_force_source);
+        assert_eq!(fast.n_unstable, rebuilt.n_unstable, "{what}");
+        assert!(
+            (fast.min_damping_ratio - rebuilt.min_damping_ratio).abs() < 1e-6,
+            "{what}: ξ_min {} vs rebuild {}",
+            fast.min_damping_ratio,
+            rebuilt.min_damping_ratio
+        );
+        let lambda = |m: &ModeReport| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+        for b in rebuilt.modes.iter().filter(|m| m.damping_ratio < 0.05) {
+            let distance = |m: &&ModeReport| (lambda(m) - lambda(b)).norm();
+            let a = fast
+                .modes
+                .iter()
+                .min_by(|p, q| distance(p).total_cmp(&distance(q)))
+                .expect("modes");
+            assert!(
+                (a.damping_ratio - b.damping_ratio).abs() < 1e-5
+                    && (a.frequency_hz - b.frequency_hz).abs() < 1e-5 * b.frequency_hz,
+                "{what}: {} Hz ξ {} vs rebuild {} Hz ξ {}",
+                a.frequency_hz,
+                a.damping_ratio,
+                b.frequency_hz,
+                b.damping_ratio
+            );
+        }
+    }
+    // A contact angle fixes the contact points: a new one needs a new model.
+    let mut moved = base;
+    moved.high.contact_angle_deg += 1.0;
+    assert!(!prepared.reusable_for(&config, &moved));
+    let error = prepared
+        .analyse(config.mu, &moved)
+        .expect_err("contact angle changed");
+    assert!(error.contains("contact angle"), "{error}");
 }

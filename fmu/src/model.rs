@@ -12,10 +12,10 @@
 //! below that (real modes must reach past the band).
 //!
 //! Cache: the [`PreparedAnalysis`] (model, real modes, projected matrices) depends on the
-//! configuration, the contact angles and the normal forces only. A change of the friction
-//! state (μ, traction angles, creep signs, saturations) or of the speed re-forms the friction
-//! terms on the cached modes (one small dense solve); a change of a contact angle or a normal
-//! force rebuilds. Unchanged inputs re-use the outputs as they are. fmi2Reset keeps the
+//! configuration and the contact angles only. A change of the friction state (μ, traction
+//! angles, creep signs, saturations), of a normal force or of the speed re-forms the contact
+//! terms on the cached modes (a low-rank update of the complex eigenproblem); a change of a
+//! contact angle rebuilds. Unchanged inputs re-use the outputs as they are. fmi2Reset keeps the
 //! cache (it depends only on what it was built from, which `reusable_for` compares).
 
 use std::ffi::{CStr, CString};
@@ -307,9 +307,11 @@ impl Model {
             .as_ref()
             .is_some_and(|p| p.reusable_for(config, op));
         if reusable {
-            events("friction state or speed changed: re-using the prepared real modes");
+            events(
+                "friction state, normal forces or speed changed: re-using the prepared real modes",
+            );
         } else {
-            events("building the model and extracting its real modes (configuration, contact angle or normal force changed)");
+            events("building the model and extracting its real modes (configuration or contact angle changed)");
             let mut progress = |p: corrugation::eigen::Progress| {
                 events(&format!(
                     "real modes: {} of {} found after {:.1} s",

@@ -142,8 +142,18 @@ fn fmu_route_agrees_with_the_in_process_route_at_the_defaults() {
         l.unstable_modes.len()
     );
     assert!(l.low_wheel_share_at_min.is_some() && l.solve.is_some());
+    // The FMU route marks its warnings "FMU: <FMI function>: "; the texts are the library's.
+    let fmu_texts: Vec<&str> = f
+        .warnings
+        .iter()
+        .map(|w| {
+            w.strip_prefix("FMU: ")
+                .and_then(|w| w.split_once(": "))
+                .map_or(w.as_str(), |(_, text)| text)
+        })
+        .collect();
     assert_eq!(
-        f.warnings, l.warnings,
+        fmu_texts, l.warnings,
         "the FMU's warnings are the library's"
     );
 

@@ -36,20 +36,21 @@ sets both wheels; traction-angle-high-deg / -low-deg override it per wheel).
 Parameters:
   curve (need --from-curve): radius-m, cant-mm, curve-mu; speed-kmh (the curve's speed with
     --from-curve, and always the speed of the corrugation wavelength v/f)
-  operating point: contact-angle-high-deg, contact-angle-low-deg, normal-force-high-n,
-    normal-force-low-n (a new model per value); traction-angle-deg, traction-angle-high-deg,
+  operating point: contact-angle-high-deg, contact-angle-low-deg (a new model per value);
+    normal-force-high-n, normal-force-low-n, traction-angle-deg, traction-angle-high-deg,
     traction-angle-low-deg, lateral-creep-sign-high, lateral-creep-sign-low,
     longitudinal-creep-sign-high, longitudinal-creep-sign-low, saturation-high,
-    saturation-low, mu (friction state: the prepared model is reused)
+    saturation-low, mu (normal forces and friction state: the prepared model is reused)
   track: KRV, KRL, CRV, CRL, KSV, KSL, CSV, CSL, sleeper-spacing-m, track-length-m
   solver: f-min-hz, f-max-hz, f-extract-hz
 
-Points that differ only in the friction state share one model (real modes and projection)
-and cost one small complex eigenproblem each. Normal forces that are neither given nor from
-curving come from the wheelset's equilibrium, which depends on the friction state: the points
-sharing a model take them from its first point (the first value of each friction parameter),
-as the paper keeps the Fig. 4 loads through its traction-angle study;
---equilibrium-per-point resolves them at every friction state instead (one model each).
+Points that differ only in the friction state and the normal forces share one model (real
+modes and projection) and cost one low-rank update of the complex eigenproblem each (tens of
+milliseconds). Normal forces that are neither given nor from curving come from the wheelset's
+equilibrium, which depends on the friction state: the points sharing a model take them from
+its first point (the first value of each friction parameter), as the paper keeps the Fig. 4
+loads through its traction-angle study; --equilibrium-per-point resolves them at every point
+instead (on the same model).
 
 CSV columns: the parameters (names with units), n_unstable, min_damping_ratio,
 frequency_at_min_hz, wavelength_at_min_m, wheelset_share_at_min, high_rail_share_at_min,
@@ -91,7 +92,7 @@ pub struct SweepArgs {
     /// Threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
-    /// Resolve equilibrium normal forces at every friction state (one model per point).
+    /// Resolve equilibrium normal forces at every point (on the shared model).
     #[arg(long)]
     equilibrium_per_point: bool,
     /// Print a JSON summary on stdout instead of the text summary.

@@ -77,6 +77,8 @@ pub struct Diagonalised {
     traces: [f64; 2],
     /// ‖V⁻¹A₀V − D‖_max / max|d_k|.
     similarity_residual: f64,
+    /// The column norms ‖E e_j‖ of the decomposition's error E = V⁻¹A₀V − D.
+    error_columns: Vec<f64>,
 }
 
 /// Eigenpairs of an updated matrix.
@@ -91,8 +93,9 @@ pub struct UpdatedEigen {
     pub vector_indices: Vec<usize>,
     /// The same eigenvectors y in the coordinates of D + ŨW̃ᵀ (z = V y).
     pub coordinates: Mat<c64>,
-    /// Worst relative residual of the checked eigenpairs in the similar form D + ŨW̃ᵀ, plus
-    /// the similarity residual of the decomposition.
+    /// Worst relative residual ‖(V⁻¹AV − λ)y‖ / (max|d_k| ‖y‖) of the checked eigenpairs: the
+    /// residual in the similar form D + ŨW̃ᵀ plus a bound on ‖E y‖ for the decomposition's
+    /// error E = V⁻¹A₀V − D.
     pub worst_residual: f64,
     /// Relative errors of Σλ and Σλ² against tr A and tr A².
     pub power_sum_errors: [f64; 2],
@@ -124,15 +127,19 @@ impl Diagonalised {
             Mat::<f64>::from_fn(n, n, |i, j| left[(i, j)].im),
         ];
         let mut worst: f64 = 0.0;
-        for j in 0..n {
+        let mut error_columns = vec![0.0; n];
+        for (j, column) in error_columns.iter_mut().enumerate() {
             for i in 0..n {
                 let target = if i == j {
                     values[i]
                 } else {
                     c64::new(0.0, 0.0)
                 };
-                worst = worst.max((similar[(i, j)] - target).norm());
+                let error = (similar[(i, j)] - target).norm();
+                worst = worst.max(error);
+                *column += error * error;
             }
+            *column = column.sqrt();
         }
         let traces = [
             (0..n).map(|i| a0[(i, i)]).sum(),
@@ -149,7 +156,24 @@ impl Diagonalised {
             spectral_radius: spectral_radius.max(f64::MIN_POSITIVE),
             traces,
             similarity_residual: worst / spectral_radius.max(f64::MIN_POSITIVE),
+            error_columns,
         })
+    }
+
+    /// An upper bound Σ_j ‖E e_j‖ |y_j| / (max|d_k| ‖y‖) on ‖E y‖ / (max|d_k| ‖y‖): how far y
+    /// is from satisfying the true V⁻¹A₀V in place of D. Since V⁻¹(A₀ + UWᵀ)V = D + ŨW̃ᵀ + E,
+    /// a pair (λ, y) of the similar form with residual ρ_s has the true residual
+    /// ‖(V⁻¹AV − λ)y‖ ≤ ρ_s + ‖E y‖. E is concentrated in the columns of ill-conditioned
+    /// clusters of poles, so the bound is small for the modes that stay away from them.
+    fn decomposition_error(&self, y: &[c64]) -> f64 {
+        let bound: f64 = self
+            .error_columns
+            .iter()
+            .zip(y)
+            .map(|(c, v)| c * v.norm())
+            .sum();
+        let y_norm = y.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+        bound / (self.spectral_radius * y_norm.max(f64::MIN_POSITIVE))
     }
 
     /// ‖V⁻¹A₀V − D‖_max / max|d_k|: how far the decomposition can be trusted.
@@ -227,7 +251,8 @@ impl Diagonalised {
             .par_iter()
             .map(|&i| {
                 let vector = secular.eigenvector(i, values[i]);
-                let residual = secular.residual(&vector, values[i]) / self.spectral_radius;
+                let residual = secular.residual(&vector, values[i]) / self.spectral_radius
+                    + self.decomposition_error(&vector);
                 (i, vector, residual)
             })
             .collect();
@@ -248,7 +273,7 @@ impl Diagonalised {
             vectors,
             vector_indices,
             coordinates: y,
-            worst_residual: worst + self.similarity_residual,
+            worst_residual: worst,
             power_sum_errors,
             sweeps,
             deflated: secular.deflated.iter().filter(|d| **d).count(),

@@ -11,6 +11,7 @@ pub mod matrix_market;
 pub mod mode_cache;
 pub mod real_modes;
 pub mod real_schur;
+pub mod residual_modes;
 mod secular;
 pub mod sparse_ops;
 pub mod synthesis;

@@ -24,6 +24,7 @@ use faer::Mat;
 use super::dense::symmetric_eigen;
 use super::factor::PencilAnalysis;
 use super::real_modes::{RealModes, SturmCheck};
+use super::residual_modes::ResidualModes;
 use super::sparse_ops::{dot, matmat, matvec, norm};
 use super::EigenError;
 use crate::fe::SystemMatrices;
@@ -145,6 +146,19 @@ pub fn synthesize(
     components: &[ComponentBasis],
     max_frequency_hz: f64,
 ) -> Result<RealModes, EigenError> {
+    synthesize_with_residual_modes(system, components, max_frequency_hz, &[], 0)
+        .map(|(modes, _)| modes)
+}
+
+/// [`synthesize`], and the residual modes of the Ritz vectors above `max_frequency_hz` for the
+/// `loads` (equation vectors), `depth` Krylov blocks ([`ResidualModes::from_truncated`]).
+pub fn synthesize_with_residual_modes(
+    system: &SystemMatrices,
+    components: &[ComponentBasis],
+    max_frequency_hz: f64,
+    loads: &[Vec<f64>],
+    depth: usize,
+) -> Result<(RealModes, ResidualModes), EigenError> {
     let start = Instant::now();
     let n = system.size();
     let mut covered = vec![false; n];
@@ -199,6 +213,15 @@ pub fn synthesize(
     let y_selected = Mat::<f64>::from_fn(m, selected.len(), |i, k| y[(i, selected[k])]);
     let shapes = &psi * &y_selected;
     let eigenvalues: Vec<f64> = selected.iter().map(|&k| values[k]).collect();
+    let truncated: Vec<usize> = (0..m).filter(|&k| values[k] >= upper).collect();
+    let residual_modes = if loads.is_empty() || depth == 0 || truncated.is_empty() {
+        ResidualModes::none(n)
+    } else {
+        let y_truncated = Mat::<f64>::from_fn(m, truncated.len(), |i, k| y[(i, truncated[k])]);
+        let truncated_values: Vec<f64> = truncated.iter().map(|&k| values[k]).collect();
+        let loads = Mat::<f64>::from_fn(n, loads.len(), |i, j| loads[j][i]);
+        ResidualModes::from_truncated(&psi, &truncated_values, &y_truncated, &loads, depth)?
+    };
 
     let t = Instant::now();
     let analysis = PencilAnalysis::new(&system.stiffness, &system.mass)?;
@@ -220,7 +243,7 @@ pub fn synthesize(
             norm(&r) / reference.max(f64::MIN_POSITIVE)
         })
         .collect();
-    Ok(RealModes {
+    let modes = RealModes {
         sturm: SturmCheck {
             lower_shift: -floor,
             upper_shift: upper,
@@ -234,5 +257,6 @@ pub fn synthesize(
         factorization_seconds,
         total_seconds: start.elapsed().as_secs_f64(),
         factor_nonzeros: analysis.factor_nonzeros(),
-    })
+    };
+    Ok((modes, residual_modes))
 }

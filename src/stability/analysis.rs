@@ -14,13 +14,14 @@ use std::time::Instant;
 use faer::{c64, Mat};
 use serde::Serialize;
 
-use super::complex_solve::{BandMode, ComplexSolver, FrictionTerm, ReducedSystem};
+use super::complex_solve::{BandMode, ComplexSolver, ContactTerm, ReducedSystem};
 use super::config::{ComplexModeMethod, RealModeMethod, StabilityConfig};
-use super::contact::{creep_direction, WheelContact};
-use super::model::{build_stability_model, NormalForceSource, StabilityModel};
+use super::contact::WheelContact;
+use super::model::{build_stability_model, contact_state, NormalForceSource, StabilityModel};
 use super::operating_point::{OperatingPoint, WheelInput};
-use super::synthesis::{synthesized_modes, SynthesisSummary};
+use super::synthesis::{contact_loads, synthesized_modes, SynthesisSummary, RESIDUAL_MODE_DEPTH};
 use crate::eigen::complex_modes::{damping_ratio, normalised};
+use crate::eigen::residual_modes::ResidualModes;
 use crate::eigen::sparse_ops::matmat;
 use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
@@ -76,6 +77,9 @@ pub struct SolveSummary {
     pub dof: usize,
     /// Real modes kept (all below f_extract).
     pub real_modes: usize,
+    /// Residual modes beside them: the static flexibility of the truncated modes at the
+    /// contacts (unit loads in x, y, z at the wheel and rail contact points).
+    pub residual_modes: usize,
     /// Modes the Sturm count found in the interval.
     pub sturm_count: usize,
     /// Largest real-mode residual.
@@ -152,17 +156,23 @@ pub fn analyse(
     PreparedAnalysis::new(config, op, progress)?.analyse(config.mu, op)
 }
 
-/// The part of an analysis that depends only on the contact geometry and normal forces: the
-/// model, its real modes and the projected M, C and symmetric K. The friction state (μ, α,
-/// creep signs, saturation) enters only through the rank-one friction terms
-/// K_f = Σ_j c_j h_j g_jᵀ, whose projection Φᵀ K_f Φ = Σ_j c_j (Φᵀh_j)(Φᵀg_j)ᵀ is re-formed
-/// for each new friction state: re-analysis then costs one small dense complex solve.
+/// The part of an analysis that depends only on the contact geometry: the model, its real
+/// modes with the contacts' residual modes (the basis Φ), and the projected M, C and
+/// symmetric K. The friction state (μ, α, creep signs, saturation) and the normal forces
+/// enter only through the rank-one contact terms Σ_j (c_j h_j + Δk_j g_j) g_jᵀ: the friction
+/// K_f = Σ_j c_j h_j g_jᵀ and the change of the Hertz springs Δk_j g_j g_jᵀ, projected on Φ for
+/// each new state and solved as a low-rank update of the friction-free companion. The residual
+/// modes make the projected spring change exact at zero frequency (docs/numerics.md).
 #[derive(Debug)]
 pub struct PreparedAnalysis {
     config: StabilityConfig,
     built: StabilityModel,
     system: SystemMatrices,
     real: RealModes,
+    /// Φ = [real modes, residual modes of the contact loads].
+    basis: Mat<f64>,
+    /// Residual modes in `basis` (its last columns).
+    residual_modes: usize,
     /// B_g = Φ_gᵀ (MΦ)_g per component g (rows of component g only): the kinetic energy of
     /// component g in a mode of modal coordinates q is Re(qᴴ B_g q).
     component_mass: Vec<Mat<f64>>,
@@ -190,10 +200,11 @@ impl PreparedAnalysis {
         let system = built.model.assemble().map_err(|e| e.to_string())?;
         seconds.insert("assembly".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let (real, synthesis) = match config.solver.real_modes {
+        let (real, residual, synthesis) = match config.solver.real_modes {
             RealModeMethod::ComponentSynthesis => {
-                let (real, summary) = synthesized_modes(&built, &system, config, progress)?;
-                (real, Some(summary))
+                let (real, residual, summary) =
+                    synthesized_modes(&built, &system, config, progress)?;
+                (real, residual, Some(summary))
             }
             RealModeMethod::Lanczos => {
                 let settings = RealModeSettings {
@@ -202,13 +213,31 @@ impl PreparedAnalysis {
                 };
                 let real = real_modes_with_progress(&system, &settings, progress)
                     .map_err(|e| e.to_string())?;
-                (real, None)
+                let omega = 2.0 * std::f64::consts::PI * config.solver.f_extract_hz;
+                // Near-static (1 % of f_extract), below the wheelset's rigid-body modes.
+                let residual = ResidualModes::from_system(
+                    &system,
+                    &real.shapes,
+                    &contact_loads(&built, &system),
+                    -1e-4 * omega * omega,
+                    RESIDUAL_MODE_DEPTH,
+                )
+                .map_err(|e| format!("residual modes: {e}"))?;
+                (real, residual, None)
             }
         };
         let real_mode_warnings = real_mode_warnings(&real, config);
         seconds.insert("real_modes".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let phi = &real.shapes;
+        let (modes, residual_modes) = (real.len(), residual.len());
+        let basis = Mat::<f64>::from_fn(system.size(), modes + residual_modes, |i, k| {
+            if k < modes {
+                real.shapes[(i, k)]
+            } else {
+                residual.shapes[(i, k - modes)]
+            }
+        });
+        let phi = &basis;
         let mass_phi = matmat(&system.mass, phi);
         let normals = (0..2)
             .map(|j| {
@@ -241,6 +270,8 @@ impl PreparedAnalysis {
             built,
             system,
             real,
+            basis,
+            residual_modes,
             component_mass,
             seconds,
             synthesis,
@@ -250,7 +281,10 @@ impl PreparedAnalysis {
     }
 
     /// Whether `op` under `config` differs from the prepared one only in the friction state
-    /// (μ, traction angles, creep signs, saturation, speed), so that [`Self::analyse`] applies.
+    /// (μ, traction angles, creep signs, saturation, speed) and the normal forces, so that
+    /// [`Self::analyse`] applies. The contact angles fix the contact points and normals, so
+    /// they must be the prepared ones; without residual modes (none were left above
+    /// f_extract) the normal forces must be too.
     pub fn reusable_for(&self, config: &StabilityConfig, op: &OperatingPoint) -> bool {
         let same_config = StabilityConfig {
             mu: self.config.mu,
@@ -258,16 +292,11 @@ impl PreparedAnalysis {
         } == self.config;
         let same_contact = |c: &WheelContact, w: &WheelInput| {
             c.input.contact_angle_deg == w.contact_angle_deg
-                && w.normal_force_n.is_none_or(|n| n == c.input.normal_force_n)
+                && (self.residual_modes > 0
+                    || w.normal_force_n
+                        .is_some_and(|n| n == c.input.normal_force_n))
         };
-        let normal_from_equilibrium = matches!(
-            self.built.normal_force_source,
-            NormalForceSource::Equilibrium { .. }
-        );
-        let forces_fixed = !normal_from_equilibrium
-            || (op.high.normal_force_n.is_some() && op.low.normal_force_n.is_some());
         same_config
-            && forces_fixed
             && same_contact(&self.built.contacts[0], &op.high)
             && same_contact(&self.built.contacts[1], &op.low)
     }
@@ -290,15 +319,27 @@ impl PreparedAnalysis {
             return Err(format!("mu must be finite and ≥ 0, got {mu}"));
         }
         let t = Instant::now();
-        let phi = &self.real.shapes;
-        let mut contacts = self.built.contacts;
+        let phi = &self.basis;
+        let mut config = self.config.clone();
+        config.mu = mu;
+        let state = contact_state(
+            &config,
+            op,
+            &self.built.track,
+            self.built.wheelset.total_mass_kg,
+        )?;
+        let contacts = state.contacts;
         let mut forces = Vec::with_capacity(2);
-        let mut coefficients = Vec::with_capacity(2);
-        for (j, wheel) in [op.high, op.low].iter().enumerate() {
-            let contact = &mut contacts[j];
-            contact.input = wheel.with_normal_force(contact.input.normal_force_n);
-            contact.input.validate(contact.side)?;
-            contact.creep_direction = creep_direction(contact.side, &contact.input);
+        for (j, contact) in contacts.iter().enumerate() {
+            let prepared = &self.built.contacts[j];
+            if contact.input.contact_angle_deg != prepared.input.contact_angle_deg {
+                return Err(format!(
+                    "{}: the contact angle {}° differs from the prepared {}°: prepare the analysis again",
+                    contact.side.group_name(),
+                    contact.input.contact_angle_deg,
+                    prepared.input.contact_angle_deg
+                ));
+            }
             let coupling = &self.built.model.friction_couplings[j];
             let h = relative_along(
                 &coupling.force_a,
@@ -306,12 +347,19 @@ impl PreparedAnalysis {
                 contact.creep_direction,
             );
             forces.push(project_functional(&self.system, phi, &h));
-            coefficients.push(contact.input.saturation * mu * contact.normal_stiffness_n_per_m);
         }
-        let terms: Vec<FrictionTerm> = forces
+        let terms: Vec<ContactTerm> = forces
             .iter()
-            .zip(&coefficients)
-            .map(|(force, &coefficient)| FrictionTerm { coefficient, force })
+            .zip(&contacts)
+            .zip(&self.built.contacts)
+            .map(|((creep_force, contact), prepared)| ContactTerm {
+                friction_coefficient: contact.input.saturation
+                    * mu
+                    * contact.normal_stiffness_n_per_m,
+                creep_force,
+                normal_stiffness_change: contact.normal_stiffness_n_per_m
+                    - prepared.normal_stiffness_n_per_m,
+            })
             .collect();
         let band = &self.config.solver;
         let threshold = band.unstable_below;
@@ -362,14 +410,13 @@ impl PreparedAnalysis {
                 complex.worst_residual
             ));
         }
-        let mut config = self.config.clone();
-        config.mu = mu;
         let summary = SolveSummary {
             nodes: self.built.model.node_count(),
             hexahedra: self.built.model.hexahedra.len(),
             beams: self.built.model.beams.len(),
             dof: self.system.size(),
             real_modes: self.real.len(),
+            residual_modes: self.residual_modes,
             sturm_count: self.real.sturm.expected,
             worst_residual: self.real.residuals.iter().copied().fold(0.0, f64::max),
             shifts: self.real.shifts.len(),
@@ -389,7 +436,7 @@ impl PreparedAnalysis {
             high_rail_share_at_min: least.and_then(|m| m.shares).map_or(0.0, |s| s.high_rail),
             modes,
             contacts,
-            normal_force_source: self.built.normal_force_source,
+            normal_force_source: state.normal_force_source,
             contact_point_gaps_m: self.built.contact_point_gaps_m,
             operating_point: *op,
             config,

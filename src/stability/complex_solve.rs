@@ -2,9 +2,11 @@
 //!
 //! In modal coordinates the friction is a sum of rank-one stiffness terms
 //! K_f = Σ_j c_j h_j g_jᵀ (c_j = s_j μ k_n,j, h_j = Φᵀ × the creep-force direction at contact j,
-//! g_j = Φᵀ × its normal displacement; model.md), so the companion matrix of a friction state
-//! is A = A₀ + U Wᵀ with A₀ the friction-free companion, W = [g_j; 0] fixed by the contact
-//! geometry and U = [0; −c_j M⁻¹h_j/ω_s] (see [`Companion::stiffness_column`]). With
+//! g_j = Φᵀ × its normal displacement; model.md), and a change Δk_j of a contact's normal
+//! stiffness (a new normal force) adds Δk_j g_j g_jᵀ: both are (c_j h_j + Δk_j g_j) g_jᵀ. So
+//! the companion matrix of a friction state is A = A₀ + U Wᵀ with A₀ the friction-free
+//! companion, W = [g_j; 0] fixed by the contact geometry and
+//! U = [0; −M⁻¹(c_j h_j + Δk_j g_j)/ω_s] (see [`Companion::stiffness_column`]). With
 //! [`ComplexModeMethod::LowRankUpdate`] A₀ is diagonalised once and every friction state is
 //! solved from the 2 × 2 secular determinant ([`crate::eigen::low_rank_update`]) in O(n²);
 //! when the decomposition or an update fails its checks the state is solved densely and the
@@ -18,19 +20,40 @@ use crate::eigen::low_rank_update::{Diagonalised, Selection};
 use crate::eigen::real_schur::real_eigen;
 use crate::eigen::ComplexMode;
 
-/// Similarity residual ‖V⁻¹A₀V − D‖/max|d| above which the friction-free decomposition is not
-/// used. An eigenvalue moves by up to about this × max|d|, so ξ of a mode at ω by up to
-/// 2 × this × max|d|/ω: 1e−8 keeps that below 1e−6 for the default band (ω_max/ω_min ≈ 36).
-/// Measured: 5e−11 on the small test model, 3e−9 at the defaults.
-const SIMILARITY_TOLERANCE: f64 = 1e-8;
+/// Similarity residual ‖V⁻¹A₀V − D‖_max/max|d| above which the friction-free decomposition is
+/// not used at all. The error E = V⁻¹A₀V − D is not spread evenly: it sits in the rows and
+/// columns of clusters of nearly equal poles (at the defaults three heavily damped sleeper
+/// modes at 84.5 Hz, ξ ≈ 0.45, within 1e−6 of each other, whose eigenvectors are
+/// ill-conditioned), so each checked eigenpair carries its own bound ‖E y‖ in its residual
+/// ([`crate::eigen::low_rank_update::UpdatedEigen::worst_residual`]), and the report warns
+/// above 1e−8 as for the dense solve. An eigenvalue moves by about its residual × max|d|
+/// (times its condition number), ξ of a mode at ω by twice that over ω. This gate only rejects
+/// a decomposition that failed outright. Measured: 5e−11 on the small test model, 1.3e−8 at
+/// the defaults (entries above 1e−9 only in the 84.5 Hz cluster).
+const SIMILARITY_TOLERANCE: f64 = 1e-6;
 
-/// One contact's friction term c h gᵀ in modal coordinates; its g is the prepared normal.
+/// One contact's stiffness terms (c h + Δk g) gᵀ in modal coordinates: the friction c h gᵀ
+/// and the change Δk g gᵀ of its normal spring from the prepared one; g is the prepared
+/// normal.
 #[derive(Debug, Clone, Copy)]
-pub struct FrictionTerm<'a> {
+pub struct ContactTerm<'a> {
     /// c = s μ k_n (N/m).
-    pub coefficient: f64,
+    pub friction_coefficient: f64,
     /// h = Φᵀ × the creep-force direction.
-    pub force: &'a [f64],
+    pub creep_force: &'a [f64],
+    /// Δk = k_n − k_n,prepared (N/m).
+    pub normal_stiffness_change: f64,
+}
+
+impl ContactTerm<'_> {
+    /// c h + Δk g for the contact's normal g.
+    fn column(&self, normal: &[f64]) -> Vec<f64> {
+        self.creep_force
+            .iter()
+            .zip(normal)
+            .map(|(h, g)| self.friction_coefficient * h + self.normal_stiffness_change * g)
+            .collect()
+    }
 }
 
 /// One complex mode in the reporting band.
@@ -117,6 +140,8 @@ struct FrictionFreeSpectrum {
     /// States of the passive modes, displacements then velocities.
     passive: Vec<usize>,
     diagonal: Diagonalised,
+    /// The contact normals g_j over all modes.
+    normals: Vec<Vec<f64>>,
     w: Mat<f64>,
     w_tilde: Mat<c64>,
     /// A₀[R, F] V: the passive rows of A₀ acting on active eigenvector coordinates.
@@ -176,11 +201,11 @@ impl ComplexSolver {
         ComplexSolver::new(self.system, method)
     }
 
-    /// The complex modes with f in [f_min, f_max] of the friction state `terms` (one per
+    /// The complex modes with f in [f_min, f_max] of the contact terms `terms` (one per
     /// contact, in the order of the normals), with eigenvectors for those `select` picks.
     pub fn solve(
         &self,
-        terms: &[FrictionTerm<'_>],
+        terms: &[ContactTerm<'_>],
         band_hz: (f64, f64),
         select: VectorSelection<'_>,
     ) -> Result<ComplexSolution, String> {
@@ -196,9 +221,9 @@ impl ComplexSolver {
         let system = &self.system;
         let mut k_total = system.stiffness.clone();
         for (term, g) in terms.iter().zip(&system.normals) {
-            for (a, ha) in term.force.iter().enumerate() {
+            for (a, ha) in term.column(g).iter().enumerate() {
                 for (b, gb) in g.iter().enumerate() {
-                    k_total[(a, b)] += term.coefficient * ha * gb;
+                    k_total[(a, b)] += ha * gb;
                 }
             }
         }
@@ -296,6 +321,7 @@ impl FrictionFreeSpectrum {
             active,
             passive,
             diagonal,
+            normals: normals.clone(),
             w,
             w_tilde,
             passive_from_active,
@@ -306,16 +332,16 @@ impl FrictionFreeSpectrum {
 
     fn solve(
         &self,
-        terms: &[FrictionTerm<'_>],
+        terms: &[ContactTerm<'_>],
         in_band: &dyn Fn(f64) -> bool,
         select: VectorSelection<'_>,
     ) -> Result<ComplexSolution, String> {
         let n = self.companion.coordinates();
         let mut u_full = Mat::<f64>::zeros(2 * n, terms.len());
-        for (j, term) in terms.iter().enumerate() {
-            let column = self.companion.stiffness_column(term.force);
+        for (j, (term, g)) in terms.iter().zip(&self.normals).enumerate() {
+            let column = self.companion.stiffness_column(&term.column(g));
             for (i, value) in column.into_iter().enumerate() {
-                u_full[(i, j)] = term.coefficient * value;
+                u_full[(i, j)] = value;
             }
         }
         let pick = |states: &[usize]| {

@@ -5,7 +5,7 @@ use corrugation_vehicle::{rail_profile, wheel_profile};
 
 use super::config::StabilityConfig;
 use super::contact::{wheel_contact, WheelContact};
-use super::operating_point::{equilibrium_normal_forces, ContactLever, OperatingPoint};
+use super::operating_point::{equilibrium_normal_forces, ContactLever, OperatingPoint, WheelInput};
 use crate::fe::discrete::{FrictionCoupling, SpringDashpot};
 use crate::fe::Model;
 use crate::track::chn60::HEIGHT_MM;
@@ -47,12 +47,29 @@ pub struct StabilityModel {
     pub contact_springs: [usize; 2],
 }
 
-/// Builds the model of `op` under `config`.
-pub fn build_stability_model(
+/// The two contacts of an operating point on a built track: their geometry, normal forces
+/// (from the operating point, or the wheelset's equilibrium under the suspension forces with
+/// friction coefficient `config.mu`) and the lateral positions of the wheel contact points.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactState {
+    /// High and low contacts.
+    pub contacts: [WheelContact; 2],
+    /// Origin of the normal forces.
+    pub normal_force_source: NormalForceSource,
+    /// Global lateral position y (m) of each wheel's contact point (mesh at the nominal
+    /// height).
+    pub wheel_y_m: [f64; 2],
+}
+
+/// The contacts of `op` under `config` on `track`, for a wheelset of `wheelset_mass_kg`. This
+/// part of the build needs no mesh, so a prepared analysis repeats it for a new operating
+/// point.
+pub fn contact_state(
     config: &StabilityConfig,
     op: &OperatingPoint,
-) -> Result<StabilityModel, String> {
-    config.validate()?;
+    track: &Track,
+    wheelset_mass_kg: f64,
+) -> Result<ContactState, String> {
     op.validate()?;
     let wheel = wheel_profile("LM").map_err(|e| e.to_string())?;
     let rail = rail_profile("CHN60").map_err(|e| e.to_string())?;
@@ -60,6 +77,87 @@ pub fn build_stability_model(
     let radius = config.wheelset.wheel.rolling_radius_m;
     let material = config.wheelset.material;
     let inputs = [(Side::High, op.high), (Side::Low, op.low)];
+    let contact_with = |side: Side, w: &WheelInput, n: f64| {
+        wheel_contact(
+            side,
+            &w.with_normal_force(n),
+            &wheel,
+            &rail,
+            radius,
+            beta,
+            &material,
+        )
+    };
+    // Geometry first (it does not depend on N): a provisional force of 1 N.
+    let provisional: Vec<WheelContact> = inputs
+        .iter()
+        .map(|(side, w)| contact_with(*side, w, w.normal_force_n.unwrap_or(1.0)))
+        .collect::<Result<_, _>>()?;
+    let rail_positions: Vec<[f64; 3]> = provisional
+        .iter()
+        .map(|c| track.rail(c.side).position(rail_point(c), 0.0))
+        .collect();
+    let wheel_y_m = [0, 1].map(|j| {
+        let c = &provisional[j];
+        c.side.sign()
+            * (0.5 * config.wheelset.back_to_back_m
+                + config.wheelset.wheel.tape_offset_m
+                + c.wheel_offset_m)
+    });
+    if let (Some(_), Some(_)) = (op.high.normal_force_n, op.low.normal_force_n) {
+        return Ok(ContactState {
+            contacts: [provisional[0], provisional[1]],
+            normal_force_source: NormalForceSource::Given,
+            wheel_y_m,
+        });
+    }
+    // The lever arms of the equilibrium use the contact geometry's axle height.
+    let axle_z = provisional
+        .iter()
+        .zip(&rail_positions)
+        .map(|(c, p)| p[2] + c.rolling_radius_m)
+        .sum::<f64>()
+        / 2.0;
+    let lever = |j: usize| ContactLever {
+        position_m: [wheel_y_m[j], rail_positions[j][2] - axle_z],
+        normal: provisional[j].normal,
+        creep_direction: provisional[j].creep_direction,
+        saturation: provisional[j].input.saturation,
+    };
+    let (n_high, n_low, residual) = equilibrium_normal_forces(
+        [lever(0), lever(1)],
+        config.mu,
+        &config.suspension,
+        wheelset_mass_kg,
+    )?;
+    let n = [
+        op.high.normal_force_n.unwrap_or(n_high),
+        op.low.normal_force_n.unwrap_or(n_low),
+    ];
+    Ok(ContactState {
+        contacts: [
+            contact_with(Side::High, &op.high, n[0])?,
+            contact_with(Side::Low, &op.low, n[1])?,
+        ],
+        normal_force_source: NormalForceSource::Equilibrium {
+            lateral_residual_n: residual,
+        },
+        wheel_y_m,
+    })
+}
+
+/// The contact's point on the rail section (y_s toward the field, z_s up; m).
+fn rail_point(c: &WheelContact) -> [f64; 2] {
+    [c.rail_offset_m, HEIGHT_MM * 1e-3 - c.rail_depth_m]
+}
+
+/// Builds the model of `op` under `config`.
+pub fn build_stability_model(
+    config: &StabilityConfig,
+    op: &OperatingPoint,
+) -> Result<StabilityModel, String> {
+    config.validate()?;
+    op.validate()?;
     let mut model = Model::new();
     let track = build_track(
         &mut model,
@@ -68,97 +166,23 @@ pub fn build_stability_model(
         &config.rail_mesh,
     )
     .map_err(|e| e.to_string())?;
-    // Geometry first (it does not depend on N): a provisional force of 1 N.
-    let provisional: Vec<WheelContact> = inputs
-        .iter()
-        .map(|(side, w)| {
-            wheel_contact(
-                *side,
-                &w.with_normal_force(w.normal_force_n.unwrap_or(1.0)),
-                &wheel,
-                &rail,
-                radius,
-                beta,
-                &material,
-            )
-        })
-        .collect::<Result<_, _>>()?;
-    let rail_point = |c: &WheelContact| [c.rail_offset_m, HEIGHT_MM * 1e-3 - c.rail_depth_m];
-    let rail_positions: Vec<[f64; 3]> = provisional
-        .iter()
-        .map(|c| track.rail(c.side).position(rail_point(c), 0.0))
-        .collect();
-    let wheel_y: Vec<f64> = provisional
-        .iter()
-        .map(|c| {
-            c.side.sign()
-                * (0.5 * config.wheelset.back_to_back_m
-                    + config.wheelset.wheel.tape_offset_m
-                    + c.wheel_offset_m)
-        })
-        .collect();
-    let axle_z = provisional
-        .iter()
-        .zip(&rail_positions)
-        .map(|(c, p)| p[2] + c.rolling_radius_m)
-        .sum::<f64>()
-        / 2.0;
     // The mesh sits at the nominal height (rail tops + nominal rolling radius), whatever the
     // contact angles: the wheelset's matrices are then bit-identical across operating points,
     // so its component modes come from the cache. The contact springs join the tread and
-    // rail points across the few-mm vertical gap this leaves (recorded below); the lever arms
-    // of the equilibrium use the contact geometry's axle height `axle_z`.
+    // rail points across the few-mm vertical gap this leaves (recorded below).
     let rail_top_z = [Side::High, Side::Low]
         .iter()
         .map(|&side| track.rail(side).position([0.0, HEIGHT_MM * 1e-3], 0.0)[2])
         .sum::<f64>()
         / 2.0;
-    let mesh_axle_z = rail_top_z + radius;
+    let mesh_axle_z = rail_top_z + config.wheelset.wheel.rolling_radius_m;
     let wheelset = build_wheelset(&mut model, &config.wheelset, [0.0, 0.0, mesh_axle_z])
         .map_err(|e| e.to_string())?;
-    let (contacts, source) =
-        if let (Some(_), Some(_)) = (op.high.normal_force_n, op.low.normal_force_n) {
-            ([provisional[0], provisional[1]], NormalForceSource::Given)
-        } else {
-            let arm = |j: usize| [wheel_y[j], rail_positions[j][2] - axle_z];
-            let c = |j: usize| ContactLever {
-                position_m: arm(j),
-                normal: provisional[j].normal,
-                creep_direction: provisional[j].creep_direction,
-                saturation: provisional[j].input.saturation,
-            };
-            let (n_high, n_low, residual) = equilibrium_normal_forces(
-                [c(0), c(1)],
-                config.mu,
-                &config.suspension,
-                wheelset.total_mass_kg,
-            )?;
-            let n = [
-                op.high.normal_force_n.unwrap_or(n_high),
-                op.low.normal_force_n.unwrap_or(n_low),
-            ];
-            let rebuilt: Vec<WheelContact> = inputs
-                .iter()
-                .zip(n)
-                .map(|((side, w), n)| {
-                    wheel_contact(
-                        *side,
-                        &w.with_normal_force(n),
-                        &wheel,
-                        &rail,
-                        radius,
-                        beta,
-                        &material,
-                    )
-                })
-                .collect::<Result<_, _>>()?;
-            (
-                [rebuilt[0], rebuilt[1]],
-                NormalForceSource::Equilibrium {
-                    lateral_residual_n: residual,
-                },
-            )
-        };
+    let ContactState {
+        contacts,
+        normal_force_source: source,
+        wheel_y_m: wheel_y,
+    } = contact_state(config, op, &track, wheelset.total_mass_kg)?;
     let mut gaps = [[0.0; 2]; 2];
     let mut contact_springs = [0; 2];
     for (j, contact) in contacts.iter().enumerate() {

@@ -3,7 +3,10 @@
 //! contact springs, so each is solved alone — its modes do not depend on the operating point
 //! and are cached on disk — and the coupled modes follow from a small Rayleigh–Ritz problem on
 //! the component modes plus the residual vectors of unit loads at the four contact points
-//! (three directions each, four Krylov blocks).
+//! (three directions each, four Krylov blocks). The Ritz vectors above f_extract leave
+//! behind the residual modes of the same loads ([`crate::eigen::residual_modes`]): the
+//! contacts' static flexibility, kept beside the modes so that a changed contact spring
+//! projects exactly at zero frequency.
 
 use std::time::Instant;
 
@@ -11,7 +14,10 @@ use faer::Mat;
 
 use super::config::StabilityConfig;
 use super::model::StabilityModel;
-use crate::eigen::synthesis::{residual_vectors, sub_system, synthesize, ComponentBasis};
+use crate::eigen::residual_modes::ResidualModes;
+use crate::eigen::synthesis::{
+    residual_vectors, sub_system, synthesize_with_residual_modes, ComponentBasis,
+};
 use crate::eigen::{mode_cache, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::relative_along;
 use crate::fe::SystemMatrices;
@@ -31,6 +37,10 @@ pub struct SynthesisSummary {
     pub ritz_size: usize,
 }
 
+/// Krylov blocks of the coupled residual modes (of the Ritz vectors above f_extract) per
+/// contact load.
+pub const RESIDUAL_MODE_DEPTH: usize = 2;
+
 /// One component of the synthesis.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ComponentSummary {
@@ -48,14 +58,14 @@ pub struct ComponentSummary {
     pub seconds: f64,
 }
 
-/// The coupled model's real modes to `config.solver.f_extract_hz` by synthesis; `system` is
-/// the assembled coupled model of `built`.
+/// The coupled model's real modes to `config.solver.f_extract_hz` by synthesis, and the
+/// residual modes of the contact loads; `system` is the assembled coupled model of `built`.
 pub fn synthesized_modes(
     built: &StabilityModel,
     system: &SystemMatrices,
     config: &StabilityConfig,
     progress: &mut dyn FnMut(Progress),
-) -> Result<(RealModes, SynthesisSummary), String> {
+) -> Result<(RealModes, ResidualModes, SynthesisSummary), String> {
     let mut uncoupled = built.model.clone();
     let mut contact_springs = built.contact_springs;
     contact_springs.sort_unstable();
@@ -149,10 +159,18 @@ pub fn synthesized_modes(
         bases.push(ComponentBasis { equations, vectors });
     }
     let ritz_size = bases.iter().map(|b| b.vectors.ncols()).sum();
-    let modes =
-        synthesize(system, &bases, config.solver.f_extract_hz).map_err(|e| e.to_string())?;
+    let loads = contact_loads(built, system);
+    let (modes, residual_modes) = synthesize_with_residual_modes(
+        system,
+        &bases,
+        config.solver.f_extract_hz,
+        &loads,
+        RESIDUAL_MODE_DEPTH,
+    )
+    .map_err(|e| e.to_string())?;
     Ok((
         modes,
+        residual_modes,
         SynthesisSummary {
             components: summaries,
             ritz_size,
@@ -194,7 +212,7 @@ fn check_uncoupled(free: &SystemMatrices, in_wheelset: &[bool]) -> Result<(), St
 
 /// Unit loads along x, y and z at the wheel and rail points of both contacts, as equation
 /// vectors (each touches one component only).
-fn contact_loads(built: &StabilityModel, system: &SystemMatrices) -> Vec<Vec<f64>> {
+pub fn contact_loads(built: &StabilityModel, system: &SystemMatrices) -> Vec<Vec<f64>> {
     let mut loads = Vec::new();
     for coupling in &built.model.friction_couplings {
         for point in [Some(&coupling.normal_a), coupling.normal_b.as_ref()]

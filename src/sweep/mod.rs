@@ -10,13 +10,14 @@
 //!   (`traction-angle-deg` sets both wheels, `traction-angle-high-deg` and `-low-deg` override
 //!   it per wheel).
 //! * Shared models: points that differ only in the friction state (μ, traction angles, creep
-//!   signs, saturation, speed) share one [`PreparedAnalysis`]; each such group is prepared once
-//!   and each point costs one small dense complex eigenproblem. Normal forces that are neither
-//!   given nor from curving come from the wheelset's equilibrium, which involves the friction
-//!   state: a group takes them from the equilibrium of its first point in sweep order (the
-//!   first value of every friction parameter), as the paper holds the loads of its Fig. 4 point
-//!   through the Fig. 10 traction-angle study. `equilibrium_per_point` makes every friction
-//!   state its own model instead.
+//!   signs, saturation, speed) and the normal forces share one [`PreparedAnalysis`]; each such
+//!   group is prepared once and each point costs one low-rank update of its complex
+//!   eigenproblem. Normal forces that are neither given nor from curving come from the
+//!   wheelset's equilibrium, which involves the friction state: a group takes them from the
+//!   equilibrium of its first point in sweep order (the first value of every friction
+//!   parameter), as the paper holds the loads of its Fig. 4 point through the Fig. 10
+//!   traction-angle study. `equilibrium_per_point` resolves them at every point instead (on
+//!   the same shared model).
 //! * Parallel over groups and over the points of a group (rayon; faer's parallel kernels run
 //!   in the same pool, so `jobs` threads in all).
 
@@ -93,8 +94,8 @@ pub struct Sweep {
     pub base_curve: Curve,
     /// The base operating point (without `from_curve`).
     pub base_op: OperatingPoint,
-    /// Resolve the equilibrium normal forces at every friction state (no shared models when
-    /// the normal forces come from the equilibrium).
+    /// Resolve the equilibrium normal forces at every friction state (on the shared model)
+    /// instead of taking those of the group's first point.
     pub equilibrium_per_point: bool,
 }
 
@@ -533,9 +534,9 @@ impl Sweep {
         })
     }
 
-    /// What selects the model of a point: the configuration apart from μ, the contact angles
-    /// and the given normal forces; with equilibrium normal forces and
-    /// `equilibrium_per_point`, also the friction state.
+    /// What selects the model of a point: the configuration apart from μ and the contact
+    /// angles. The friction state and the normal forces are analysed on the prepared model
+    /// ([`PreparedAnalysis::reusable_for`]).
     fn model_key(&self, values: &[f64], op: &OperatingPoint) -> Vec<u64> {
         let mut key: Vec<u64> = self
             .params
@@ -544,25 +545,7 @@ impl Sweep {
             .filter(|(s, _)| matches!(s.param.info().role, Role::Config) && s.param != Param::Mu)
             .map(|(_, v)| v.to_bits())
             .collect();
-        let forces_given = op.high.normal_force_n.is_some() && op.low.normal_force_n.is_some();
-        for w in [op.high, op.low] {
-            key.push(w.contact_angle_deg.to_bits());
-            key.push(w.normal_force_n.map_or(u64::MAX, f64::to_bits));
-            if self.equilibrium_per_point && !forces_given {
-                key.extend(
-                    [
-                        w.traction_angle_deg,
-                        w.lateral_creep_sign,
-                        w.longitudinal_creep_sign,
-                        w.saturation,
-                    ]
-                    .map(f64::to_bits),
-                );
-            }
-        }
-        if self.equilibrium_per_point && !forces_given {
-            key.push(self.config_for(values).mu.to_bits());
-        }
+        key.extend([op.high.contact_angle_deg, op.low.contact_angle_deg].map(f64::to_bits));
         key
     }
 
@@ -662,7 +645,16 @@ impl Plan<'_> {
             };
             todo.par_iter().with_max_len(1).for_each(|&i| {
                 let values = sweep.point_values(i);
-                let op = *self.points[i].op.as_ref().expect("grouped points resolve");
+                let mut op = *self.points[i].op.as_ref().expect("grouped points resolve");
+                if !sweep.equilibrium_per_point {
+                    // Normal forces from the equilibrium are those of the group's first point.
+                    for (w, c) in [&mut op.high, &mut op.low]
+                        .into_iter()
+                        .zip(&prepared.model().contacts)
+                    {
+                        w.normal_force_n.get_or_insert(c.input.normal_force_n);
+                    }
+                }
                 let mu = sweep.config_for(&values).mu;
                 let result = catch_unwind(AssertUnwindSafe(|| {
                     prepared.analyse_with(mu, &op, ShareScope::UnstableAndLeastDamped)
