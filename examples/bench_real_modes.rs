@@ -29,7 +29,9 @@
 //! reported as "> T s", the ratio then a lower bound), `--scipy-max-rss-mib R` (default 14336:
 //! a scipy run whose resident memory exceeds it is killed and reported), `--scipy-tol TOL`
 //! (ARPACK tolerance, default 1e-11), `--work-dir DIR` (where the .mtx files go; default a
-//! temporary directory, removed at the end unless `--keep-files`).
+//! temporary directory, removed at the end unless `--keep-files`), and overrides of our
+//! Lanczos settings for tuning: `--block-size P`, `--modes-per-shift K`,
+//! `--max-lanczos-steps M` ([`RealModeSettings`]).
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -54,6 +56,7 @@ struct Options {
     tol: f64,
     work_dir: Option<PathBuf>,
     keep_files: bool,
+    overrides: Vec<(String, f64)>,
 }
 
 fn usage() -> ! {
@@ -78,6 +81,7 @@ fn parse_options() -> Options {
         tol: 1e-11,
         work_dir: None,
         keep_files: false,
+        overrides: Vec::new(),
     };
     let mut models_given = false;
     let mut i = 0;
@@ -111,6 +115,10 @@ fn parse_options() -> Options {
             }
             "--scipy-tol" => {
                 o.tol = number(i);
+                i += 1;
+            }
+            "--block-size" | "--modes-per-shift" | "--max-lanczos-steps" => {
+                o.overrides.push((args[i].clone(), number(i)));
                 i += 1;
             }
             "--work-dir" => {
@@ -199,11 +207,23 @@ enum Scipy {
     Failed(String),
 }
 
-fn solve_ours(system: &SystemMatrices, config: &StabilityConfig) -> Ours {
-    let settings = RealModeSettings {
+fn solve_ours(
+    system: &SystemMatrices,
+    config: &StabilityConfig,
+    overrides: &[(String, f64)],
+) -> Ours {
+    let mut settings = RealModeSettings {
         max_frequency_hz: config.solver.f_extract_hz,
         ..config.solver.lanczos.clone()
     };
+    for (name, value) in overrides {
+        let value = *value as usize;
+        match name.as_str() {
+            "--block-size" => settings.block_size = value,
+            "--modes-per-shift" => settings.modes_per_shift = value,
+            _ => settings.max_lanczos_steps = value,
+        }
+    }
     reset_peak_memory();
     let modes = real_modes_with_progress(system, &settings, &mut |p| {
         eprintln!(
@@ -212,6 +232,16 @@ fn solve_ours(system: &SystemMatrices, config: &StabilityConfig) -> Ours {
         )
     })
     .expect("our real modes");
+    for s in &modes.shifts {
+        eprintln!(
+            "    shift {:.4e} rad²/s² ({:.1} Hz): {} below, {} Lanczos vectors, {} modes",
+            s.shift,
+            s.shift.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+            s.eigenvalues_below,
+            s.lanczos_steps,
+            s.modes_found
+        );
+    }
     Ours {
         dof: system.size(),
         modes: modes.len(),
@@ -366,7 +396,7 @@ fn main() {
             t.elapsed().as_secs_f64(),
             config.solver.f_extract_hz
         );
-        let ours = solve_ours(&system, &config);
+        let ours = solve_ours(&system, &config, &options.overrides);
         eprintln!(
             "{name}: ours {:.1} s, {} modes, worst residual {:.1e}",
             ours.seconds, ours.modes, ours.worst_residual

@@ -112,6 +112,11 @@ pub fn tall_transpose_times(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> 
         .fold(Mat::<f64>::zeros(k, p), |x, y| x + y)
 }
 
+/// Rows per task of [`tall_times_add`]: a 512-row block of a 16-column C stays in the L1/L2
+/// cache while the k columns of A stream past it (a 104 717 × 500 by 500 × 16 product: 17 GF/s
+/// with 4 096-row blocks, 22 GF/s with 512).
+const TIMES_ROW_BLOCK: usize = 512;
+
 /// C ← C + α A B for tall C (n × p) and A (n × k), in parallel over row blocks of C (see
 /// [`tall_transpose_times`]).
 pub fn tall_times_add(c: MatMut<'_, f64>, a: MatRef<'_, f64>, b: MatRef<'_, f64>, alpha: f64) {
@@ -120,10 +125,10 @@ pub fn tall_times_add(c: MatMut<'_, f64>, a: MatRef<'_, f64>, b: MatRef<'_, f64>
     let mut parts = Vec::new();
     let mut rest = c;
     let mut start = 0;
-    while rest.nrows() > ROW_BLOCK {
-        let (head, tail) = rest.split_at_row_mut(ROW_BLOCK);
+    while rest.nrows() > TIMES_ROW_BLOCK {
+        let (head, tail) = rest.split_at_row_mut(TIMES_ROW_BLOCK);
         parts.push((start, head));
-        start += ROW_BLOCK;
+        start += TIMES_ROW_BLOCK;
         rest = tail;
     }
     parts.push((start, rest));

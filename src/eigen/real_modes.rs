@@ -3,15 +3,18 @@
 //!
 //! At a shift σ the operator A = (K − σM)⁻¹ M is self-adjoint in the M inner product; its
 //! eigenvalues θ = 1/(λ − σ) are largest for λ nearest σ, so Lanczos (with full
-//! M-reorthogonalisation, done twice: "twice is enough", Parlett, *The Symmetric Eigenvalue
-//! Problem*, §6.9) finds the eigenvalues nearest the shift first. The Krylov space is built in
-//! blocks of [`RealModeSettings::block_size`] vectors ([`lanczos`]): the solves of a block
-//! share one pass over the factor, and the reorthogonalisation is matrix–matrix products. A
-//! Ritz pair (θ, Q s) of the block-tridiagonal T_J has the residual ‖A x − θ x‖_M = ‖B_J s_J‖
-//! (Parlett §13.2 for one vector); converged pairs are locked and deflated from later Krylov
-//! spaces. Shifts move up the interval as eigenvalues are found (Ericsson & Ruhe 1980,
-//! *Math. Comp.* 35; Grimes, Lewis & Simon 1994). The first shift is negative, so rigid-body
-//! (zero) modes are found like any other.
+//! M-reorthogonalisation, repeated where it cancelled: "twice is enough", Parlett, *The
+//! Symmetric Eigenvalue Problem*, §6.9) finds the eigenvalues nearest the shift first. The
+//! Krylov space is built in blocks of [`RealModeSettings::block_size`] vectors ([`lanczos`]):
+//! the solves of a block share one pass over the factor, and the reorthogonalisation is
+//! matrix–matrix products. A Ritz pair (θ, Q s) of the block-tridiagonal T_J has the residual
+//! ‖A x − θ x‖_M = ‖B_J s_J‖ (Parlett §13.2 for one vector); converged pairs are locked and
+//! deflated from later Krylov spaces. Shifts move up the interval as eigenvalues are found
+//! (Ericsson & Ruhe 1980, *Math. Comp.* 35; Grimes, Lewis & Simon 1994), each into the middle
+//! of the next batch of eigenvalues as the last run's unconverged Ritz values estimate them.
+//! The first shift is negative, so rigid-body (zero) modes are found like any other. Few long
+//! runs (200 modes, up to 1 000 vectors in blocks of 16) cost fewer Lanczos vectors per mode
+//! than many short ones: a run spends its first ~150–300 vectors before anything converges.
 //!
 //! Proof of completeness: the LDLᵀ of K − σM at the first (negative) shift and at ω_max² gives,
 //! by Sylvester's law of inertia, the exact number of eigenvalues in [σ₀, ω_max²); the solve
@@ -58,9 +61,9 @@ impl Default for RealModeSettings {
             max_frequency_hz: 2000.0,
             ritz_tolerance: 1e-11,
             residual_tolerance: 1e-8,
-            modes_per_shift: 40,
-            max_lanczos_steps: 320,
-            block_size: 8,
+            modes_per_shift: 200,
+            max_lanczos_steps: 1000,
+            block_size: 16,
             seed: 20261214,
         }
     }
@@ -174,7 +177,17 @@ pub fn real_modes_with_progress(
         factorization_seconds += t.elapsed().as_secs_f64();
         f
     };
-    let lower_factor = factor_at(lower)?;
+    // The first Lanczos shift σ₁ = −10⁻⁴ ω_max² lies nearer the lowest modes than σ₀: seen
+    // from σ₀ every eigenvalue λ ≪ |σ₀| has θ = 1/(λ − σ₀) ≈ 1/|σ₀|, a tight cluster that
+    // converges slowly. K − σ₁M is positive definite when K is positive semi-definite, and
+    // then its LDLᵀ (no negative pivot: no eigenvalue below σ₁ > σ₀) is also the lower Sturm
+    // check of [σ₀, ω_max²); only otherwise is K − σ₀M factorised.
+    let first = factor_at(START_SHIFT_FRACTION * lower)?;
+    let lower_factor = if first.negative_pivots == 0 {
+        first
+    } else {
+        factor_at(lower)?
+    };
     if lower_factor.negative_pivots > 0 {
         return Err(EigenError::Input(format!(
             "the stiffness matrix is not positive semi-definite: {} eigenvalues lie below {lower:.3e} rad²/s²",
@@ -190,7 +203,7 @@ pub fn real_modes_with_progress(
     }
 
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let mut locked = MBasis::new(system.size());
+    let mut locked = MBasis::with_capacity(system.size(), expected);
     let mut locked_values: Vec<f64> = Vec::new();
     let mut residuals = Vec::new();
     let mut shifts = Vec::new();
@@ -203,7 +216,12 @@ pub fn real_modes_with_progress(
         let below_shift = current
             .negative_pivots
             .saturating_sub(locked_values.iter().filter(|&&l| l < current.shift).count());
-        let want = remaining.min(settings.modes_per_shift.max(below_shift));
+        // A run spends its first few hundred vectors before anything converges, so a tail of
+        // fewer than a quarter of a run's modes is taken on by this run instead of a new shift.
+        let mut want = remaining.min(settings.modes_per_shift.max(below_shift));
+        if 4 * (remaining - want) < want {
+            want = remaining;
+        }
         let limits = RunLimits {
             want,
             max_steps,
@@ -221,6 +239,7 @@ pub fn real_modes_with_progress(
             modes_found: run.values.len(),
         });
         let found_here = run.values.len();
+        let pending = run.pending;
         progress(Progress {
             found: locked_values.len() + found_here,
             expected,
@@ -256,7 +275,13 @@ pub fn real_modes_with_progress(
             continue;
         }
         stalls = 0;
-        let next = next_shift(current.shift, &locked_values, upper);
+        let next = next_shift(
+            current.shift,
+            &locked_values,
+            &pending,
+            (expected - locked_values.len()).min(settings.modes_per_shift),
+            upper,
+        );
         if next >= upper {
             if let Some(f) = upper_factor.take() {
                 current = f;
@@ -296,6 +321,10 @@ pub fn real_modes_with_progress(
         factor_nonzeros: analysis.factor_nonzeros(),
     })
 }
+
+/// The first Lanczos shift as a fraction of σ₀ = −0.01 ω_max² (σ₁ = −10⁻⁴ ω_max², i.e.
+/// (0.01 f_max)² below zero).
+const START_SHIFT_FRACTION: f64 = 0.01;
 
 fn validate(system: &SystemMatrices, settings: &RealModeSettings) -> Result<(), EigenError> {
     if !(settings.max_frequency_hz.is_finite() && settings.max_frequency_hz > 0.0) {
@@ -372,17 +401,31 @@ fn missing_mode_shift<'a>(
     })
 }
 
-/// The next shift: past the largest eigenvalue found so far, by half the gap to it from the
-/// eigenvalue below, capped at the interval end.
-fn next_shift(current: f64, found: &[f64], upper: f64) -> f64 {
+/// The next shift. Its run should converge the next `batch` eigenvalues above those found, so
+/// it goes into the middle of them, where the run converges them from both sides: between the
+/// (batch/2)-th and the next of the unconverged Ritz values `pending` of the last run above the
+/// largest eigenvalue found (Ritz values resolve the spectrum at least as sparsely as it is, by
+/// Cauchy interlacing, so this errs toward the found end; Grimes, Lewis & Simon 1994, §4, place
+/// shifts from the same estimates). Without enough such estimates: past the largest eigenvalue
+/// found, by half the gap to it from the eigenvalue below. Capped at the interval end.
+fn next_shift(current: f64, found: &[f64], pending: &[f64], batch: usize, upper: f64) -> f64 {
     let mut sorted: Vec<f64> = found.iter().copied().filter(|&l| l > current).collect();
     sorted.sort_by(f64::total_cmp);
-    match sorted.as_slice() {
+    let past_top = match sorted.as_slice() {
         [] => current + 0.25 * (upper - current),
         [only] => only + 0.5 * (only - current),
         [.., below, top] => top + 0.5 * (top - below).max(1e-6 * top.abs()),
-    }
-    .min(upper)
+    };
+    let top = sorted.last().copied().unwrap_or(current);
+    let mut ahead: Vec<f64> = pending.iter().copied().filter(|&l| l > top).collect();
+    ahead.sort_by(f64::total_cmp);
+    let half = batch / 2;
+    let within = if half >= 1 && half < ahead.len() {
+        0.5 * (ahead[half - 1] + ahead[half])
+    } else {
+        past_top
+    };
+    within.max(past_top).min(upper)
 }
 
 /// The M-normalisation factor 1/√(φᵀMφ) of `vector` and its relative residual

@@ -1,7 +1,8 @@
 //! One block shift-invert Lanczos run (Grimes, Lewis & Simon 1994, §3–4): the block Krylov
-//! space of A = (K − σM)⁻¹M in the M inner product, fully reorthogonalised (CGS2) against the
-//! locked modes and the basis, with the block-tridiagonal projection T whose Ritz pairs give
-//! the eigenvalues nearest σ.
+//! space of A = (K − σM)⁻¹M in the M inner product, fully reorthogonalised against the
+//! locked modes and the basis (the local recurrence step, one full classical Gram–Schmidt
+//! pass, and a second one where the first cancelled: [`reorthogonalise`]), with the
+//! block-tridiagonal projection T whose Ritz pairs give the eigenvalues nearest σ.
 //!
 //! With blocks Q_j of p M-orthonormal vectors, A Q_j = Q_{j−1} B_{j−1}ᵀ + Q_j A_j + Q_{j+1} B_j
 //! (B_j upper triangular, from the M-orthonormalisation of the new block), so the Ritz pair
@@ -18,7 +19,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
 use super::super::factor::ShiftedFactor;
-use super::super::sparse_ops::matmat;
+use super::super::sparse_ops::{symmetric_matmat, symmetric_matmat_pair};
 use super::super::EigenError;
 use crate::fe::SystemMatrices;
 
@@ -30,11 +31,12 @@ pub(super) struct MBasis {
 }
 
 impl MBasis {
-    pub(super) fn new(n: usize) -> Self {
+    /// An empty basis with room for `columns` vectors.
+    pub(super) fn with_capacity(n: usize, columns: usize) -> Self {
         MBasis {
             n,
-            vectors: Vec::new(),
-            mass_vectors: Vec::new(),
+            vectors: Vec::with_capacity(n * columns),
+            mass_vectors: Vec::with_capacity(n * columns),
         }
     }
 
@@ -71,16 +73,76 @@ impl MBasis {
         tall_times_add(w, self.matrix(), c.as_ref(), -1.0);
         c
     }
+
+    /// One classical Gram–Schmidt pass against the columns `from..` only; returns their
+    /// coefficients ((k − from) × p).
+    fn orthogonalise_tail(&self, w: MatMut<'_, f64>, from: usize) -> Mat<f64> {
+        let k = self.len();
+        let c = tall_transpose_times(self.mass_matrix().subcols(from, k - from), w.as_ref());
+        tall_times_add(w, self.matrix().subcols(from, k - from), c.as_ref(), -1.0);
+        c
+    }
+}
+
+/// The reorthogonalisation of a new block W = A Q_j (Q_j = columns `j..` of `basis`, the
+/// block before it from column `recent`), returning W, MW and the coefficients A_j = Q_jᵀ M W.
+///
+/// First the local step of the block three-term recurrence, W ← W − Q_j A_j − Q_{j−1} C
+/// (one classical Gram–Schmidt pass against the last two blocks), then one full pass against
+/// the locked modes and the whole basis, which removes what round-off has left along the
+/// earlier vectors. A second full pass follows only for the columns where the first one removed
+/// as much as it left, ‖c_k‖ > ‖w'_k‖_M (the Daniel–Gragg–Kaufman–Stewart criterion with
+/// η = 1/√2: ‖w'_k‖ < η ‖w_k‖; Daniel et al., *Math. Comp.* 30 (1976); Parlett, *The
+/// Symmetric Eigenvalue Problem*, §6.9 for "twice is enough"). Because the basis and the
+/// locked modes are M-orthonormal, ‖c_k‖₂ is the M-norm of what the pass removed.
+fn reorthogonalise(
+    system: &SystemMatrices,
+    locked: &MBasis,
+    basis: &MBasis,
+    mut w: Mat<f64>,
+    recent: usize,
+    j: usize,
+) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+    let p = w.ncols();
+    let local = basis.orthogonalise_tail(w.as_mut(), recent);
+    let mut a = local.subrows(j - recent, p).to_owned();
+    let mut pass = 0;
+    loop {
+        pass += 1;
+        let c_locked = locked.orthogonalise(w.as_mut());
+        let c = basis.orthogonalise(w.as_mut());
+        a += c.subrows(j, p);
+        let mw = symmetric_matmat(&system.mass, w.as_ref());
+        if pass == 2 {
+            return (w, mw, a);
+        }
+        let again = (0..p).any(|col| {
+            let removed: f64 = c_locked
+                .col(col)
+                .iter()
+                .chain(c.col(col).iter())
+                .map(|x| x * x)
+                .sum();
+            let left = dot_columns(w.as_ref(), col, mw.as_ref(), col).max(0.0);
+            removed > left
+        });
+        if !again {
+            return (w, mw, a);
+        }
+    }
 }
 
 /// Modes accepted by one run: eigenvalues, M-normalised vectors, their mass products and
-/// true residuals.
+/// true residuals; and the estimates of the eigenvalues still to find.
 pub(super) struct LanczosRun {
     pub values: Vec<f64>,
     pub vectors: Mat<f64>,
     pub mass_vectors: Mat<f64>,
     pub residuals: Vec<f64>,
     pub steps: usize,
+    /// Eigenvalues of the Ritz pairs in the interval that had not converged (estimates of the
+    /// eigenvalues still to find).
+    pub pending: Vec<f64>,
 }
 
 /// Limits and tolerances of a run.
@@ -116,15 +178,17 @@ pub(super) fn lanczos_run(
         limits.block_size.clamp(1, limits.max_steps)
     };
     let max_steps = (limits.max_steps.min(room) / p).max(1) * p;
-    let mut basis = MBasis::new(n);
+    let mut basis = MBasis::with_capacity(n, max_steps);
     // T's diagonal blocks A_j and subdiagonal blocks B_j.
     let mut diagonal: Vec<Mat<f64>> = Vec::new();
     let mut below: Vec<Mat<f64>> = Vec::new();
     let start = Mat::<f64>::from_fn(n, p, |_, _| rng.random_range(-1.0..1.0));
     let mut w = apply(system, factor, start.as_ref());
     orthogonalise_twice(locked, &basis, w.as_mut());
-    let (mut q, mut mq, _) = m_orthonormalise(system, w, Some((factor, locked, &basis, rng)))?;
+    let (mut q, mut mq, _) =
+        m_orthonormalise(system, w, None, Some((factor, locked, &basis, rng)))?;
     let mut last_check = 0;
+    let mut previous_width = 0;
     // Ritz checks every 10 vectors, but at most every second block (the dense eigen-solve
     // of T costs O(m³)).
     let check_every = 10.max(2 * p);
@@ -134,28 +198,36 @@ pub(super) fn lanczos_run(
         let mut w = mq.clone();
         factor.solve_in_place(w.as_mut());
         let j = basis.len() - p;
-        let mut a = Mat::<f64>::zeros(p, p);
-        for _pass in 0..2 {
-            locked.orthogonalise(w.as_mut());
-            let c = basis.orthogonalise(w.as_mut());
-            a += c.subrows(j, p);
-        }
+        let recent = j.saturating_sub(previous_width);
+        let (w, mw, a) = reorthogonalise(system, locked, &basis, w, recent, j);
+        previous_width = p;
         diagonal.push(Mat::from_fn(p, p, |r, s| 0.5 * (a[(r, s)] + a[(s, r)])));
         let steps = basis.len();
         let last = steps + p > max_steps;
         // After the last block only its residual coefficients B_J are needed.
         let replace = (!last).then_some((factor, locked, &basis, &mut *rng));
-        let (next_q, next_mq, b) = m_orthonormalise(system, w, replace)?;
+        let (next_q, next_mq, b) = m_orthonormalise(system, w, Some(mw), replace)?;
         let check = last || steps / check_every > last_check / check_every;
         if check {
             last_check = steps;
             let pairs = ritz_pairs(&diagonal, &below, &b, factor.shift, limits.ritz_tolerance);
+            let in_range = |pair: &&RitzPair| {
+                pair.eigenvalue >= limits.lower && pair.eigenvalue < limits.upper
+            };
             let inside: Vec<&RitzPair> = pairs
                 .iter()
-                .filter(|pair| pair.eigenvalue >= limits.lower && pair.eigenvalue < limits.upper)
+                .filter(|pair| pair.converged)
+                .filter(in_range)
                 .collect();
             if inside.len() >= limits.want || last {
-                return Ok(accept(system, &basis, &inside, steps, limits));
+                let mut r = accept(system, &basis, &inside, steps, limits);
+                r.pending = pairs
+                    .iter()
+                    .filter(|pair| !pair.converged)
+                    .filter(in_range)
+                    .map(|pair| pair.eigenvalue)
+                    .collect();
+                return Ok(r);
             }
         }
         below.push(b);
@@ -166,7 +238,7 @@ pub(super) fn lanczos_run(
 
 /// A Y = (K − σM)⁻¹ M Y.
 fn apply(system: &SystemMatrices, factor: &ShiftedFactor<'_>, y: MatRef<'_, f64>) -> Mat<f64> {
-    let mut w = matmat(&system.mass, &y.to_owned());
+    let mut w = symmetric_matmat(&system.mass, y);
     factor.solve_in_place(w.as_mut());
     w
 }
@@ -199,11 +271,12 @@ type Replacement<'r, 'f> = (
 fn m_orthonormalise(
     system: &SystemMatrices,
     w: Mat<f64>,
+    mw: Option<Mat<f64>>,
     mut replace: Option<Replacement<'_, '_>>,
 ) -> Result<OrthonormalBlock, EigenError> {
     let n = w.nrows();
     let p = w.ncols();
-    let mw = matmat(&system.mass, &w);
+    let mw = mw.unwrap_or_else(|| symmetric_matmat(&system.mass, w.as_ref()));
     if let Some(qr) = cholesky_qr2(w.as_ref(), mw.as_ref()) {
         return Ok(qr);
     }
@@ -264,7 +337,7 @@ fn m_orthonormalise(
                 basis.orthogonalise(v.as_mut());
                 previous.orthogonalise(v.as_mut());
             }
-            let mv = matmat(&system.mass, &v);
+            let mv = symmetric_matmat(&system.mass, v.as_ref());
             norm = dot_columns(v.as_ref(), 0, mv.as_ref(), 0).max(0.0).sqrt();
             if norm > 1e-10 * before && norm > 0.0 {
                 w.col_mut(i).copy_from(v.col(0));
@@ -314,7 +387,7 @@ fn cholesky_qr2(w: MatRef<'_, f64>, mw: MatRef<'_, f64>) -> Option<OrthonormalBl
 }
 
 fn m_norm(system: &SystemMatrices, v: MatRef<'_, f64>) -> f64 {
-    let mv = matmat(&system.mass, &v.to_owned());
+    let mv = symmetric_matmat(&system.mass, v);
     dot_columns(v, 0, mv.as_ref(), 0).max(0.0).sqrt()
 }
 
@@ -341,11 +414,12 @@ fn scale_column(a: MatMut<'_, f64>, i: usize, s: f64) {
 
 struct RitzPair {
     eigenvalue: f64,
+    converged: bool,
     coefficients: Vec<f64>,
 }
 
-/// Converged Ritz pairs of the block-tridiagonal T (diagonal blocks, subdiagonal blocks)
-/// whose next block has the coefficients `last` (p × p).
+/// The Ritz pairs of the block-tridiagonal T (diagonal blocks, subdiagonal blocks) whose next
+/// block has the coefficients `last` (p × p), flagged converged when ‖B_J s_J‖ ≤ tolerance·|θ|.
 fn ritz_pairs(
     diagonal: &[Mat<f64>],
     below: &[Mat<f64>],
@@ -397,8 +471,9 @@ fn ritz_pairs(
                 })
                 .sum::<f64>()
                 .sqrt();
-            (theta.abs() > 1e-14 * scale && estimate <= tolerance * theta.abs()).then(|| RitzPair {
+            (theta.abs() > 1e-14 * scale).then(|| RitzPair {
                 eigenvalue: shift + 1.0 / theta,
+                converged: estimate <= tolerance * theta.abs(),
                 coefficients: (0..m).map(|k| u[(k, i)]).collect(),
             })
         })
@@ -419,8 +494,7 @@ fn accept(
     let s = Mat::<f64>::from_fn(m, pairs.len(), |r, c| pairs[c].coefficients[r]);
     let mut x = Mat::<f64>::zeros(n, pairs.len());
     tall_times_add(x.as_mut(), basis.matrix(), s.as_ref(), 1.0);
-    let mx = matmat(&system.mass, &x);
-    let kx = matmat(&system.stiffness, &x);
+    let (kx, mx) = symmetric_matmat_pair(&system.stiffness, &system.mass, x.as_ref());
     let mut keep = Vec::new();
     let mut residuals = Vec::new();
     for (c, pair) in pairs.iter().enumerate() {
@@ -444,5 +518,6 @@ fn accept(
         mass_vectors,
         residuals,
         steps,
+        pending: Vec::new(),
     }
 }
