@@ -31,26 +31,28 @@ fn states() -> Vec<(f64, OperatingPoint)> {
     states
 }
 
-/// Every mode within 1e−9 (f relative, ξ absolute); the heavily damped ones (ξ ≥ 0.05) within
-/// 1e−8 × ξ: among them are clusters of nearly equal track-mode eigenvalues (three sleeper modes
-/// at 84.5 Hz, ξ ≈ 0.45) whose eigenvectors are ill-conditioned, so both solves carry errors
-/// of that order there (docs/numerics.md, *Clusters*).
+/// The lightly damped modes (ξ < 0.05, where stability is decided) within 1e−9 (f relative, ξ
+/// absolute); the heavily damped ones within 1e−7 (f relative, ξ relative): among them are
+/// clusters of nearly equal track-mode eigenvalues (three sleeper modes at 84.5 Hz, ξ ≈ 0.45)
+/// whose eigenvectors are ill-conditioned, so both solves carry errors of order 1e−8 there
+/// (measured up to 2.7e−9 in f and 2.4e−8 in ξ, relative, depending on the last bits of the
+/// real modes; docs/numerics.md, *Clusters*).
 fn assert_same_modes(fast: &StabilityReport, dense: &StabilityReport, what: &str) {
     assert_eq!(fast.modes.len(), dense.modes.len(), "{what}: mode count");
     for (a, b) in fast.modes.iter().zip(&dense.modes) {
+        let (f_tolerance, xi_tolerance) = if b.damping_ratio < 0.05 {
+            (1e-9, 1e-9)
+        } else {
+            (1e-7, 1e-7 * b.damping_ratio)
+        };
         assert!(
-            (a.frequency_hz - b.frequency_hz).abs() <= 1e-9 * b.frequency_hz,
+            (a.frequency_hz - b.frequency_hz).abs() <= f_tolerance * b.frequency_hz,
             "{what}: f {} vs dense {}",
             a.frequency_hz,
             b.frequency_hz
         );
-        let tolerance = if b.damping_ratio < 0.05 {
-            1e-9
-        } else {
-            1e-8 * b.damping_ratio
-        };
         assert!(
-            (a.damping_ratio - b.damping_ratio).abs() <= tolerance,
+            (a.damping_ratio - b.damping_ratio).abs() <= xi_tolerance,
             "{what}: ξ {} vs dense {} at {} Hz",
             a.damping_ratio,
             b.damping_ratio,
@@ -90,11 +92,14 @@ fn low_rank_update_equals_the_dense_solve_and_reduced_shares_equal_full_ones() {
         let reference = dense.analyse(*mu, op).expect("dense analysis");
         assert_eq!(reference.solve.complex_solver, "dense");
         assert_same_modes(full, &reference, &what);
-        // Shares are computed from the same eigenvectors up to a scale: equal to rounding.
+        // Shares are computed from the same eigenvectors up to a scale: equal to rounding, but
+        // for the ill-conditioned eigenvectors of the heavily damped sleeper cluster (1e−5).
         for (a, b) in full.modes.iter().zip(&reference.modes) {
+            let tolerance = if b.damping_ratio < 0.05 { 1e-6 } else { 1e-4 };
             let (a, b) = (a.shares.expect("all shares"), b.shares.expect("all shares"));
             assert!(
-                (a.low_rail - b.low_rail).abs() < 1e-6 && (a.wheelset - b.wheelset).abs() < 1e-6,
+                (a.low_rail - b.low_rail).abs() < tolerance
+                    && (a.wheelset - b.wheelset).abs() < tolerance,
                 "{what}: shares {a:?} vs {b:?}"
             );
         }

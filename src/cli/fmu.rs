@@ -67,11 +67,12 @@ pub fn workspace_root_above(start: &Path) -> Option<PathBuf> {
 }
 
 /// Runs `cargo build --release -p corrugation-fmu` in `root` and returns the cdylib cargo
-/// reports (its progress goes to stderr; stdout stays clean for --json).
-fn build_cdylib(root: &Path) -> Result<PathBuf, CliError> {
+/// reports (its progress goes to stderr; stdout stays clean for --json). Cargo rebuilds it
+/// only when its sources changed, so this is also the freshness check.
+pub fn build_cdylib(root: &Path) -> Result<PathBuf, CliError> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     eprintln!(
-        "{CDYLIB_FILE_NAME} not found: running `cargo build --release -p corrugation-fmu` in {}",
+        "running `cargo build --release -p corrugation-fmu` in {} (a no-op when it is up to date)",
         root.display()
     );
     let output = Command::new(&cargo)

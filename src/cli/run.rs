@@ -13,10 +13,10 @@ use clap::Args;
 use corrugation_vehicle::report::CurveReport;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 
-use super::fmu::{default_fmu_path, exe_context, locate_cdylib, FMU_FILE_NAME};
+use super::fmu::{build_cdylib, default_fmu_path, exe_context, FMU_FILE_NAME};
 use super::stability::{load_config, progress_on_stderr};
 use super::{finite, to_json, write_file, CliError, CliResult};
-use crate::fmi::package::{package, CDYLIB_FILE_NAME};
+use crate::fmi::package::package;
 use crate::run::{
     analyse_in_process, analyse_with_fmu, verdict, CurveInput, FmuRequest, Route, RunReport,
 };
@@ -37,9 +37,9 @@ The route:
   3. its stability, as `corrugation stability` at that point: through the FMI 2.0 FMU
      WheelsetTrackStability.fmu loaded by our own FMI host (--fmu PATH, else
      target/fmu/WheelsetTrackStability.fmu in the workspace, packaged first as
-     `corrugation fmu` does, said on stderr, when it is missing or older than the
-     libcorrugation_fmu.so beside this executable), or with --in-process by the library in
-     this process;
+     `corrugation fmu` does, said on stderr, when it is missing or older than
+     libcorrugation_fmu.so, which `cargo build --release -p corrugation-fmu` brings up to
+     date first), or with --in-process by the library in this process;
   4. the report: the curving table, the operating point, the unstable modes, and a verdict
      in words: which rail is prone to corrugation, the corrugation wavelength v/f of the
      least-damped unstable mode, and how far ξ is from the stability limit.
@@ -141,8 +141,10 @@ impl RunArgs {
 }
 
 /// The FMU to use: `--fmu PATH`, else the workspace's target/fmu/WheelsetTrackStability.fmu,
-/// packaged first (as `corrugation fmu`) when it is missing or older than the cdylib beside
-/// this executable. Returns the path and whether it was packaged now.
+/// packaged first (as `corrugation fmu`) when it is missing or older than the cdylib. The
+/// cdylib is brought up to date by cargo first (`cargo build --release -p corrugation-fmu`, a
+/// no-op when its sources did not change), so the FMU is never older than the library this
+/// executable was built from. Returns the path and whether it was packaged now.
 fn locate_fmu(given: Option<&Path>) -> Result<(PathBuf, bool), CliError> {
     if let Some(path) = given {
         return if path.is_file() {
@@ -151,25 +153,24 @@ fn locate_fmu(given: Option<&Path>) -> Result<(PathBuf, bool), CliError> {
             Err(CliError(format!("--fmu {}: no such file", path.display())))
         };
     }
-    let (exe_dir, root) = exe_context();
+    let (_, root) = exe_context();
     let Some(root) = root else {
         return Err(CliError(format!(
             "no --fmu given and no corrugation workspace above this executable to find target/fmu/{FMU_FILE_NAME} in: pass --fmu PATH or --in-process"
         )));
     };
     let path = default_fmu_path(Some(&root));
+    let so = build_cdylib(&root)?;
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    let beside = exe_dir.as_deref().map(|d| d.join(CDYLIB_FILE_NAME));
-    let reason = match (modified(&path), beside.as_deref().and_then(modified)) {
+    let reason = match (modified(&path), modified(&so)) {
         (None, _) => "not found",
-        (Some(fmu), Some(so)) if so > fmu => "older than the library beside this executable",
+        (Some(fmu), Some(so)) if so > fmu => "older than the corrugation-fmu library",
         _ => return Ok((path, false)),
     };
     eprintln!(
         "{} {reason}: packaging it as `corrugation fmu` does",
         path.display()
     );
-    let so = locate_cdylib(None, exe_dir.as_deref(), Some(&root))?;
     let report = package(&so, &path).map_err(|e| CliError(e.to_string()))?;
     eprintln!(
         "wrote {} ({} variables) from {}",

@@ -135,12 +135,13 @@ impl Diagonalised {
                 } else {
                     c64::new(0.0, 0.0)
                 };
-                let error = (similar[(i, j)] - target).norm();
+                let error = (similar[(i, j)] - target).norm_sqr();
                 worst = worst.max(error);
-                *column += error * error;
+                *column += error;
             }
             *column = column.sqrt();
         }
+        let worst = worst.sqrt();
         let traces = [
             (0..n).map(|i| a0[(i, i)]).sum(),
             (0..n)
@@ -170,7 +171,7 @@ impl Diagonalised {
             .error_columns
             .iter()
             .zip(y)
-            .map(|(c, v)| c * v.norm())
+            .map(|(c, v)| c * v.norm_sqr().sqrt())
             .sum();
         let y_norm = y.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
         bound / (self.spectral_radius * y_norm.max(f64::MIN_POSITIVE))
@@ -297,7 +298,7 @@ impl Diagonalised {
         let sum_sq: c64 = values.iter().map(|v| v * v).sum();
         let scale: f64 = values
             .iter()
-            .map(|v| v.norm())
+            .map(|v| v.norm_sqr().sqrt())
             .sum::<f64>()
             .max(f64::MIN_POSITIVE);
         let scale_sq: f64 = values

@@ -301,9 +301,9 @@ impl PreparedAnalysis {
             && same_contact(&self.built.contacts[1], &op.low)
     }
 
-    /// Analyses the friction state of `op` (traction angles, signs, saturation) with friction
-    /// coefficient `mu` on the prepared modes. The contact angles and normal forces are those
-    /// the analysis was prepared with.
+    /// Analyses the friction state of `op` (traction angles, signs, saturation) and its normal
+    /// forces (given, or from the equilibrium at `mu`) with friction coefficient `mu` on the
+    /// prepared modes. The contact angles must be those the analysis was prepared with.
     pub fn analyse(&self, mu: f64, op: &OperatingPoint) -> Result<StabilityReport, String> {
         self.analyse_with(mu, op, ShareScope::AllModes)
     }
@@ -403,6 +403,11 @@ impl PreparedAnalysis {
             .iter()
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
         let mut warnings = self.real_mode_warnings.clone();
+        if self.residual_modes == 0 && terms.iter().any(|t| t.normal_stiffness_change != 0.0) {
+            warnings.push(
+                "the normal forces differ from the prepared model's and its basis has no residual modes: the changed contact springs miss their static flexibility; prepare the analysis at these forces".to_string(),
+            );
+        }
         warnings.extend(complex.warnings.iter().cloned());
         if complex.worst_residual > 1e-8 {
             warnings.push(format!(
