@@ -140,8 +140,6 @@ struct FrictionFreeSpectrum {
     /// States of the passive modes, displacements then velocities.
     passive: Vec<usize>,
     diagonal: Diagonalised,
-    /// The contact normals g_j over all modes.
-    normals: Vec<Vec<f64>>,
     w: Mat<f64>,
     w_tilde: Mat<c64>,
     /// A₀[R, F] V: the passive rows of A₀ acting on active eigenvector coordinates.
@@ -211,10 +209,12 @@ impl ComplexSolver {
     ) -> Result<ComplexSolution, String> {
         let in_band = |f: f64| f >= band_hz.0 && f <= band_hz.1;
         let fallback = match (&self.update, self.method) {
-            (Ok(spectrum), _) => match spectrum.solve(terms, &in_band, select) {
-                Ok(solution) => return Ok(solution),
-                Err(reason) => Some(reason),
-            },
+            (Ok(spectrum), _) => {
+                match spectrum.solve(terms, &self.system.normals, &in_band, select) {
+                    Ok(solution) => return Ok(solution),
+                    Err(reason) => Some(reason),
+                }
+            }
             (Err(_), ComplexModeMethod::Dense) => None,
             (Err(reason), ComplexModeMethod::LowRankUpdate) => Some(reason.clone()),
         };
@@ -321,7 +321,6 @@ impl FrictionFreeSpectrum {
             active,
             passive,
             diagonal,
-            normals: normals.clone(),
             w,
             w_tilde,
             passive_from_active,
@@ -330,15 +329,18 @@ impl FrictionFreeSpectrum {
         })
     }
 
+    /// The band modes of the contact terms `terms`; `normals` are the g_j over all modes of
+    /// the reduced system this spectrum was built from.
     fn solve(
         &self,
         terms: &[ContactTerm<'_>],
+        normals: &[Vec<f64>],
         in_band: &dyn Fn(f64) -> bool,
         select: VectorSelection<'_>,
     ) -> Result<ComplexSolution, String> {
         let n = self.companion.coordinates();
         let mut u_full = Mat::<f64>::zeros(2 * n, terms.len());
-        for (j, (term, g)) in terms.iter().zip(&self.normals).enumerate() {
+        for (j, (term, g)) in terms.iter().zip(normals).enumerate() {
             let column = self.companion.stiffness_column(&term.column(g));
             for (i, value) in column.into_iter().enumerate() {
                 u_full[(i, j)] = value;
