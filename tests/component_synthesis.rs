@@ -4,6 +4,7 @@
 
 use corrugation::eigen::dense::generalized_symmetric;
 use corrugation::eigen::mode_cache;
+use corrugation::eigen::residual_modes::ResidualLoad;
 use corrugation::eigen::synthesis::{residual_vectors, sub_system, synthesize, ComponentBasis};
 use corrugation::eigen::{real_modes, RealModeSettings};
 use corrugation::fe::discrete::{PointMass, SpringDashpot};
@@ -134,8 +135,13 @@ fn synthesis_of_joined_networks_matches_the_dense_solution() {
             .filter(|l| l.iter().any(|&v| v != 0.0))
             .collect();
         assert_eq!(loads.len(), 3, "three joint directions per component");
-        let residual =
-            residual_vectors(&component, &modes.shapes, &loads, -1e-4 * omega * omega, 4).unwrap();
+        let residual = residual_vectors(
+            &component,
+            &modes.shapes,
+            &ResidualLoad::all(loads, 4),
+            -1e-4 * omega * omega,
+        )
+        .unwrap();
         let (m, r) = (modes.len(), residual.ncols());
         let vectors = faer::Mat::from_fn(equations.len(), m + r, |i, k| {
             if k < m {

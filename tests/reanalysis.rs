@@ -93,9 +93,26 @@ fn low_rank_update_equals_the_dense_solve_and_reduced_shares_equal_full_ones() {
         assert_eq!(reference.solve.complex_solver, "dense");
         assert_same_modes(full, &reference, &what);
         // Shares are computed from the same eigenvectors up to a scale: equal to rounding, but
-        // for the ill-conditioned eigenvectors of the heavily damped sleeper cluster (1e−5).
+        // for the ill-conditioned eigenvectors of the heavily damped sleeper cluster (1e−5) and
+        // of repeated eigenvalues (a wheel mode pair untouched by the contacts, equal to 1e−12:
+        // any combination of the two is an eigenvector, so their shares are not determined).
+        let repeated = |b: &ModeReport| {
+            reference
+                .modes
+                .iter()
+                .filter(|m| {
+                    (m.frequency_hz - b.frequency_hz).abs() <= 1e-9 * b.frequency_hz
+                        && (m.damping_ratio - b.damping_ratio).abs() <= 1e-9
+                })
+                .count()
+                > 1
+        };
         for (a, b) in full.modes.iter().zip(&reference.modes) {
-            let tolerance = if b.damping_ratio < 0.05 { 1e-6 } else { 1e-4 };
+            let tolerance = if b.damping_ratio < 0.05 && !repeated(b) {
+                1e-6
+            } else {
+                1e-4
+            };
             let (a, b) = (a.shares.expect("all shares"), b.shares.expect("all shares"));
             assert!(
                 (a.low_rail - b.low_rail).abs() < tolerance
@@ -199,38 +216,102 @@ fn normal_force_changes_on_the_prepared_basis_match_a_rebuild() {
             assert_eq!(a.normal_stiffness_n_per_m, b.normal_stiffness_n_per_m);
         }
         assert_eq!(fast.normal_force_source, rebuilt.normal_force_source);
-        assert_eq!(fast.n_unstable, rebuilt.n_unstable, "{what}");
-        assert!(
-            (fast.min_damping_ratio - rebuilt.min_damping_ratio).abs() < 1e-6,
-            "{what}: ξ_min {} vs rebuild {}",
-            fast.min_damping_ratio,
-            rebuilt.min_damping_ratio
-        );
-        let lambda = |m: &ModeReport| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
-        for b in rebuilt.modes.iter().filter(|m| m.damping_ratio < 0.05) {
-            let distance = |m: &&ModeReport| (lambda(m) - lambda(b)).norm();
-            let a = fast
-                .modes
-                .iter()
-                .min_by(|p, q| distance(p).total_cmp(&distance(q)))
-                .expect("modes");
-            assert!(
-                (a.damping_ratio - b.damping_ratio).abs() < 1e-5
-                    && (a.frequency_hz - b.frequency_hz).abs() < 1e-5 * b.frequency_hz,
-                "{what}: {} Hz ξ {} vs rebuild {} Hz ξ {}",
-                a.frequency_hz,
-                a.damping_ratio,
-                b.frequency_hz,
-                b.damping_ratio
-            );
-        }
+        assert_matches_rebuild(&fast, &rebuilt, &what);
     }
-    // A contact angle fixes the contact points: a new one needs a new model.
+}
+
+/// The verdict of a re-analysis equals a rebuild's (unstable count, ξ_min within 1e−6) and the
+/// lightly damped modes agree within 1e−5 in ξ and f (relative), matched by eigenvalue.
+fn assert_matches_rebuild(fast: &StabilityReport, rebuilt: &StabilityReport, what: &str) {
+    assert_eq!(fast.n_unstable, rebuilt.n_unstable, "{what}");
+    assert!(
+        (fast.min_damping_ratio - rebuilt.min_damping_ratio).abs() < 1e-6,
+        "{what}: ξ_min {} vs rebuild {}",
+        fast.min_damping_ratio,
+        rebuilt.min_damping_ratio
+    );
+    let lambda = |m: &ModeReport| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+    for b in rebuilt.modes.iter().filter(|m| m.damping_ratio < 0.05) {
+        let distance = |m: &&ModeReport| (lambda(m) - lambda(b)).norm();
+        let a = fast
+            .modes
+            .iter()
+            .min_by(|p, q| distance(p).total_cmp(&distance(q)))
+            .expect("modes");
+        assert!(
+            (a.damping_ratio - b.damping_ratio).abs() < 1e-5
+                && (a.frequency_hz - b.frequency_hz).abs() < 1e-5 * b.frequency_hz,
+            "{what}: {} Hz ξ {} vs rebuild {} Hz ξ {}",
+            a.frequency_hz,
+            a.damping_ratio,
+            b.frequency_hz,
+            b.damping_ratio
+        );
+    }
+}
+
+/// Contact angles changed on the prepared basis, as long as each contact stays on the mesh
+/// nodes it was prepared on (the residual modes cover unit loads at all their DOFs): the
+/// moved contact's spring replaces the prepared one (two rank-one terms per contact, rank 4
+/// when both move), and the wheelset's rigid motion that was free at the prepared contacts
+/// enters the secular equation as a double pole at zero. Against the dense solve on the same
+/// basis to 1e−9 (the algebra), against rebuilds as for the normal forces (the bases).
+#[test]
+fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuild() {
+    let config = small_config();
+    let base = OperatingPoint::paper_fig4();
+    let prepared = PreparedAnalysis::new(&config, &base, &mut |_| {}).expect("prepared analysis");
+    let mut cases = Vec::new();
+    for (high, low) in [
+        (-1.0, 0.0),
+        (0.5, 0.0),
+        (0.0, -0.2),
+        (0.0, 0.2),
+        (0.5, -0.2),
+    ] {
+        let mut op = base;
+        op.high.contact_angle_deg += high;
+        op.low.contact_angle_deg += low;
+        cases.push(op);
+    }
+    let dense = PreparedAnalysis::new(&config, &base, &mut |_| {})
+        .expect("prepared analysis")
+        .with_complex_method(ComplexModeMethod::Dense);
+    for op in &cases {
+        let what = format!(
+            "δ {}°/{}°",
+            op.high.contact_angle_deg, op.low.contact_angle_deg
+        );
+        assert!(prepared.reusable_for(&config, op), "{what}");
+        let fast = prepared
+            .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
+            .expect("re-analysis");
+        assert!(
+            fast.solve.complex_solver.starts_with("low_rank_update"),
+            "{what}: {}",
+            fast.solve.complex_solver
+        );
+        assert!(fast.solve.complex_residual < 1e-8, "{what}");
+        let same_basis = dense
+            .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
+            .expect("dense re-analysis");
+        assert_same_modes(&fast, &same_basis, &what);
+        let rebuilt = PreparedAnalysis::new(&config, op, &mut |_| {})
+            .and_then(|p| p.analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped))
+            .expect("rebuild");
+        for (a, b) in fast.contacts.iter().zip(&rebuilt.contacts) {
+            assert_eq!(a.input, b.input, "{what}: the same contact inputs");
+        }
+        assert_eq!(fast.contact_point_gaps_m, rebuilt.contact_point_gaps_m);
+        assert_matches_rebuild(&fast, &rebuilt, &what);
+    }
+    // A contact angle that moves the low wheel's contact onto the next tread element needs a
+    // new model.
     let mut moved = base;
-    moved.high.contact_angle_deg += 1.0;
+    moved.low.contact_angle_deg += 1.0;
     assert!(!prepared.reusable_for(&config, &moved));
     let error = prepared
         .analyse(config.mu, &moved)
-        .expect_err("contact angle changed");
-    assert!(error.contains("contact angle"), "{error}");
+        .expect_err("contact moved off its nodes");
+    assert!(error.contains("mesh nodes"), "{error}");
 }

@@ -12,11 +12,13 @@
 //! below that (real modes must reach past the band).
 //!
 //! Cache: the [`PreparedAnalysis`] (model, real modes, projected matrices) depends on the
-//! configuration and the contact angles only. A change of the friction state (μ, traction
-//! angles, creep signs, saturations), of a normal force or of the speed re-forms the contact
-//! terms on the cached modes (a low-rank update of the complex eigenproblem); a change of a
-//! contact angle rebuilds. Unchanged inputs re-use the outputs as they are. fmi2Reset keeps the
-//! cache (it depends only on what it was built from, which `reusable_for` compares).
+//! configuration and the mesh nodes the contacts sit on only. A change of the friction state
+//! (μ, traction angles, creep signs, saturations), of a normal force, of the speed, or of a
+//! contact angle that keeps each contact on its prepared nodes re-forms the contact terms on
+//! the cached modes (a low-rank update of the complex eigenproblem); a contact angle that
+//! moves a contact onto other nodes rebuilds. Unchanged inputs re-use the outputs as they are.
+//! fmi2Reset keeps the cache (it depends only on what it was built from, which `reusable_for`
+//! compares).
 
 use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
@@ -308,10 +310,10 @@ impl Model {
             .is_some_and(|p| p.reusable_for(config, op));
         if reusable {
             events(
-                "friction state, normal forces or speed changed: re-using the prepared real modes",
+                "friction state, normal forces, speed or contact angles (on the prepared contact nodes) changed: re-using the prepared real modes",
             );
         } else {
-            events("building the model and extracting its real modes (configuration or contact angle changed)");
+            events("building the model and extracting its real modes (configuration changed, or a contact moved off its prepared mesh nodes)");
             let mut progress = |p: corrugation::eigen::Progress| {
                 events(&format!(
                     "real modes: {} of {} found after {:.1} s",

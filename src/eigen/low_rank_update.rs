@@ -41,7 +41,7 @@ use faer::{c64, Mat, MatRef};
 use rayon::prelude::*;
 
 use super::real_schur::real_eigen;
-use super::secular::Secular;
+use super::secular::{Eigenvector, RigidPole, Roots, Secular};
 use super::EigenError;
 
 /// Relative error of the power sums Σλ, Σλ² above which the eigenvalues are rejected.
@@ -55,6 +55,37 @@ pub struct Selection {
     pub vectors: Vec<usize>,
     /// Eigenvalues whose eigenpair residuals are checked (usually a superset).
     pub checked: Vec<usize>,
+}
+
+/// Free rigid-body modes beside A₀ that an update reaches ([`super::secular`]): each is a
+/// Jordan block [0 ω_s; 0 0] of the companion, decoupled from A₀, with U non-zero only at its
+/// velocity state and W only at its displacement state. The update then solves the matrix
+/// [A₀ 0; 0 J] + [U; U_r][W; W_r]ᵀ.
+#[derive(Debug, Clone, Copy)]
+pub struct RigidCoupling<'a> {
+    /// The companion's scale ω_s (rad/s).
+    pub omega_s: f64,
+    /// W at the rigid modes' displacement states (m × r).
+    pub w_displacement: MatRef<'a, f64>,
+    /// U at their velocity states (m × r).
+    pub u_velocity: MatRef<'a, f64>,
+}
+
+impl RigidCoupling<'_> {
+    /// P = −ω_s W_dᵀ U_v, its non-zero rows (the columns of W_d that are not zero) and ‖U_v‖.
+    fn pole(&self) -> RigidPole {
+        let r = self.w_displacement.ncols();
+        let p = -self.omega_s * (self.w_displacement.transpose() * self.u_velocity);
+        RigidPole {
+            p: (0..r * r)
+                .map(|e| c64::new(p[(e / r, e % r)], 0.0))
+                .collect(),
+            rows: (0..r)
+                .filter(|&c| self.w_displacement.col(c).iter().any(|&x| x != 0.0))
+                .collect(),
+            u_velocity_norm: self.u_velocity.norm_l2(),
+        }
+    }
 }
 
 /// A₀ = V D V⁻¹ of a real matrix, kept for updates.
@@ -91,6 +122,12 @@ pub struct UpdatedEigen {
     pub vectors: Mat<c64>,
     /// Which eigenvalues the columns of `vectors` belong to.
     pub vector_indices: Vec<usize>,
+    /// The eigenvalues that moved away from the rigid modes' zero (2ρ of them; the other
+    /// 2m − 2ρ stay at zero); no eigenvectors are formed for them.
+    pub rigid_values: Vec<c64>,
+    /// The coupling s = W̃ᵀy (+ W_rᵀ z_r) of each eigenvector in `vectors` (r × count): what
+    /// the update feeds back, for responses of further decoupled states.
+    pub couplings: Mat<c64>,
     /// The same eigenvectors y in the coordinates of D + ŨW̃ᵀ (z = V y).
     pub coordinates: Mat<c64>,
     /// Worst relative residual ‖(V⁻¹AV − λ)y‖ / (max|d_k| ‖y‖) of the checked eigenpairs: the
@@ -202,14 +239,16 @@ impl Diagonalised {
         })
     }
 
-    /// Eigenvalues of A₀ + U Wᵀ, and the eigenvectors (rows `rows` of them) and residual
-    /// checks of the eigenvalues `select` picks from the list of all of them. `w_tilde` is
+    /// Eigenvalues of A₀ + U Wᵀ (beside the free `rigid` modes, if the update reaches any),
+    /// and the eigenvectors (rows `rows` of them) and residual checks of the eigenvalues
+    /// `select` picks from the list of those that moved from the poles d_k. `w_tilde` is
     /// [`Self::project_right`] of `w`.
     pub fn update(
         &self,
         u: MatRef<'_, f64>,
         w: MatRef<'_, f64>,
         w_tilde: MatRef<'_, c64>,
+        rigid: Option<RigidCoupling<'_>>,
         rows: std::ops::Range<usize>,
         select: impl FnOnce(&[c64]) -> Selection,
     ) -> Result<UpdatedEigen, EigenError> {
@@ -221,15 +260,26 @@ impl Diagonalised {
             )));
         }
         let u_tilde = self.project_left(u);
+        let rigid_pole = rigid.map(|r| r.pole());
+        let rigid_trace = rigid_pole
+            .as_ref()
+            .map_or(0.0, |p| (0..r).map(|a| p.p[a * r + a].re).sum());
         let secular = Secular::new(
             &self.values,
             &self.partner,
             u_tilde.as_ref(),
             w_tilde,
             self.spectral_radius,
+            rigid_pole,
         );
-        let (values, sweeps) = secular.roots()?;
-        let power_sum_errors = self.power_sum_errors(u, w, &values);
+        let Roots {
+            values,
+            free: rigid_values,
+            inverses,
+            sweeps,
+        } = secular.roots()?;
+        let all: Vec<c64> = values.iter().chain(&rigid_values).copied().collect();
+        let power_sum_errors = self.power_sum_errors(u, w, rigid_trace, &all);
         if power_sum_errors
             .iter()
             .any(|e| e.is_nan() || *e > POWER_SUM_TOLERANCE)
@@ -248,24 +298,28 @@ impl Diagonalised {
         // The residual check covers every eigenpair in `checked`, whichever vectors are kept,
         // so that it does not depend on what the caller needed; the kept vectors are those
         // checked ones (and formed once), plus any the caller did not ask to check.
-        let checked: Vec<(usize, Vec<c64>, f64)> = checked
+        let checked: Vec<(usize, Eigenvector, f64)> = checked
             .par_iter()
             .map(|&i| {
-                let vector = secular.eigenvector(i, values[i]);
+                let vector = secular.eigenvector(i, values[i], inverses[i].as_deref());
                 let residual = secular.residual(&vector, values[i]) / self.spectral_radius
-                    + self.decomposition_error(&vector);
+                    + self.decomposition_error(&vector.y);
                 (i, vector, residual)
             })
             .collect();
         let worst = checked.iter().map(|c| c.2).fold(0.0, f64::max);
         let mut y = Mat::<c64>::zeros(n, vector_indices.len());
+        let mut couplings = Mat::<c64>::zeros(r, vector_indices.len());
         for (c, &i) in vector_indices.iter().enumerate() {
             let vector = match checked.iter().find(|(k, _, _)| *k == i) {
                 Some((_, vector, _)) => vector.clone(),
-                None => secular.eigenvector(i, values[i]),
+                None => secular.eigenvector(i, values[i], inverses[i].as_deref()),
             };
-            for (k, v) in vector.into_iter().enumerate() {
+            for (k, v) in vector.y.into_iter().enumerate() {
                 y[(k, c)] = v;
+            }
+            for (a, v) in vector.coupling.into_iter().enumerate() {
+                couplings[(a, c)] = v;
             }
         }
         let vectors = self.right.subrows(rows.start, rows.len()) * &y;
@@ -273,6 +327,8 @@ impl Diagonalised {
             values,
             vectors,
             vector_indices,
+            rigid_values,
+            couplings,
             coordinates: y,
             worst_residual: worst,
             power_sum_errors,
@@ -282,8 +338,15 @@ impl Diagonalised {
     }
 
     /// |Σλ − tr A| / Σ|λ| and |Σλ² − tr A²| / Σ|λ|², with tr A = tr A₀ + tr(WᵀU) and
-    /// tr A² = tr A₀² + 2 tr(Wᵀ A₀ U) + tr((WᵀU)²).
-    fn power_sum_errors(&self, u: MatRef<'_, f64>, w: MatRef<'_, f64>, values: &[c64]) -> [f64; 2] {
+    /// tr A² = tr A₀² + 2 tr(Wᵀ A₀ U) + tr((WᵀU)²) − 2 tr P: the rigid modes' Jordan blocks J
+    /// add nothing to tr A and tr A₀², and W_rᵀ J U_r = −P (their W_rᵀU_r vanishes).
+    fn power_sum_errors(
+        &self,
+        u: MatRef<'_, f64>,
+        w: MatRef<'_, f64>,
+        rigid_trace: f64,
+        values: &[c64],
+    ) -> [f64; 2] {
         let wu = w.transpose() * u;
         let wau = w.transpose() * (&self.matrix * u);
         let r = wu.nrows();
@@ -293,7 +356,7 @@ impl Diagonalised {
             .map(|a| (0..r).map(|b| wu[(a, b)] * wu[(b, a)]).sum::<f64>())
             .sum();
         let trace = self.traces[0] + trace_wu;
-        let trace_sq = self.traces[1] + 2.0 * trace_wau + trace_wu_sq;
+        let trace_sq = self.traces[1] + 2.0 * trace_wau + trace_wu_sq - 2.0 * rigid_trace;
         let sum: c64 = values.iter().sum();
         let sum_sq: c64 = values.iter().map(|v| v * v).sum();
         let scale: f64 = values
@@ -378,14 +441,21 @@ mod tests {
         let diagonalised = Diagonalised::new(a0.as_ref()).unwrap();
         let w_tilde = diagonalised.project_right(w.as_ref());
         let updated = diagonalised
-            .update(u.as_ref(), w.as_ref(), w_tilde.as_ref(), 0..n, |values| {
-                let upper: Vec<usize> =
-                    (0..values.len()).filter(|&k| values[k].im >= 0.0).collect();
-                Selection {
-                    vectors: upper.clone(),
-                    checked: upper,
-                }
-            })
+            .update(
+                u.as_ref(),
+                w.as_ref(),
+                w_tilde.as_ref(),
+                None,
+                0..n,
+                |values| {
+                    let upper: Vec<usize> =
+                        (0..values.len()).filter(|&k| values[k].im >= 0.0).collect();
+                    Selection {
+                        vectors: upper.clone(),
+                        checked: upper,
+                    }
+                },
+            )
             .unwrap();
         let a = a0 + u * w.transpose();
         let distance = spectrum_distance(&updated.values, &dense_values(a.as_ref()));

@@ -26,6 +26,27 @@ use super::synthesis::residual_vectors;
 use super::EigenError;
 use crate::fe::SystemMatrices;
 
+/// A load (an equation vector) whose residual flexibility is wanted, to `depth` Krylov blocks:
+/// depth 1 the static response of the truncated modes, each further block its next dynamic
+/// correction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResidualLoad {
+    /// The load over the equations.
+    pub vector: Vec<f64>,
+    /// Krylov blocks (≥ 1).
+    pub depth: usize,
+}
+
+impl ResidualLoad {
+    /// Each of `vectors` to the same `depth`.
+    pub fn all(vectors: Vec<Vec<f64>>, depth: usize) -> Vec<ResidualLoad> {
+        vectors
+            .into_iter()
+            .map(|vector| ResidualLoad { vector, depth })
+            .collect()
+    }
+}
+
 /// Residual modes R (equations × count), M-orthonormal and K-orthogonal to the kept modes and
 /// to each other, with their Rayleigh quotients rᵀKr.
 #[derive(Debug, Clone)]
@@ -61,15 +82,14 @@ impl ResidualModes {
 
     /// From the truncated eigenpairs of a Rayleigh–Ritz problem on the M-orthonormal basis Ψ:
     /// their eigenvalues λ_k and coefficient vectors y_k (columns of `truncated`, orthonormal),
-    /// for the loads F (columns of `loads`, equations × p), `depth` Krylov blocks
-    /// c_d = Λ⁻ᵈ Yᵀ Ψᵀ F. Within the Ritz space this is exact: the residual flexibility of the
-    /// truncated Ritz vectors.
+    /// for the loads F (equation vectors), Krylov blocks c_d = Λ⁻ᵈ Yᵀ Ψᵀ f to each load's
+    /// depth. Within the Ritz space this is exact: the residual flexibility of the truncated
+    /// Ritz vectors.
     pub fn from_truncated(
         psi: &Mat<f64>,
         truncated_values: &[f64],
         truncated: &Mat<f64>,
-        loads: &Mat<f64>,
-        depth: usize,
+        loads: &[ResidualLoad],
     ) -> Result<ResidualModes, EigenError> {
         let d = truncated_values.len();
         if truncated.ncols() != d || truncated.nrows() != psi.ncols() {
@@ -82,10 +102,12 @@ impl ResidualModes {
                 "residual modes: a truncated eigenvalue {l:.3e} is not positive"
             )));
         }
-        let projected = truncated.transpose() * (psi.transpose() * loads);
+        let load_matrix = Mat::<f64>::from_fn(psi.nrows(), loads.len(), |i, j| loads[j].vector[i]);
+        let projected = truncated.transpose() * (psi.transpose() * load_matrix);
+        let deepest = loads.iter().map(|l| l.depth).max().unwrap_or(0);
         let mut candidates = Vec::new();
-        for level in 1..=depth {
-            for j in 0..projected.ncols() {
+        for level in 1..=deepest {
+            for (j, _) in loads.iter().enumerate().filter(|(_, l)| l.depth >= level) {
                 candidates.push(
                     (0..d)
                         .map(|k| projected[(k, j)] / truncated_values[k].powi(level as i32))
@@ -109,17 +131,16 @@ impl ResidualModes {
         })
     }
 
-    /// For the whole model: `depth` blocks of residual vectors (K − σM)⁻¹F, (K − σM)⁻¹MR, …
+    /// For the whole model: residual vectors (K − σM)⁻¹F, (K − σM)⁻¹MR, … to each load's depth,
     /// M-orthogonalised against the kept `modes` ([`residual_vectors`]), diagonalised by
     /// Rayleigh–Ritz on K. σ must lie below the lowest eigenvalue (a near-static shift).
     pub fn from_system(
         system: &SystemMatrices,
         modes: &Mat<f64>,
-        loads: &[Vec<f64>],
+        loads: &[ResidualLoad],
         shift: f64,
-        depth: usize,
     ) -> Result<ResidualModes, EigenError> {
-        let vectors = residual_vectors(system, modes, loads, shift, depth)?;
+        let vectors = residual_vectors(system, modes, loads, shift)?;
         let r = vectors.ncols();
         let stiffness = super::project(&system.stiffness, &vectors);
         let symmetric = nalgebra::DMatrix::<f64>::from_fn(r, r, |a, b| {
@@ -169,8 +190,16 @@ mod tests {
         let psi = Mat::<f64>::identity(n, n);
         let truncated = Mat::<f64>::from_fn(n, n - m, |i, k| if i == m + k { 1.0 } else { 0.0 });
         let loads = Mat::<f64>::from_fn(n, 2, |i, j| ((i + 3 * j) as f64).sin());
-        let residual =
-            ResidualModes::from_truncated(&psi, &values[m..], &truncated, &loads, 1).unwrap();
+        let load_vectors = (0..2)
+            .map(|j| (0..n).map(|i| loads[(i, j)]).collect())
+            .collect();
+        let residual = ResidualModes::from_truncated(
+            &psi,
+            &values[m..],
+            &truncated,
+            &ResidualLoad::all(load_vectors, 1),
+        )
+        .unwrap();
         assert_eq!(residual.len(), 2);
         for j in 0..2 {
             let exact: Vec<f64> = (0..n).map(|i| loads[(i, j)] / values[i]).collect();

@@ -2,6 +2,14 @@
 //! Ehrlich–Aberth solution (the equations are in [`super::low_rank_update`]): the poles d_k,
 //! their rank-one terms T_k = w̃_k ũ_kᵀ, deflation, the vectorised sums of A_i(λ), A_i'(λ) and
 //! the Aberth pair sum, the iteration, and the eigenvectors y of the similar form.
+//!
+//! Free rigid-body modes that the update reaches (K = C = 0 and decoupled in A₀, so each is a
+//! Jordan block [0 ω_s; 0 0] that cannot be diagonalised) enter S(λ) as a double pole at zero:
+//! with W nonzero only at their displacement states and U only at their velocity states,
+//! W_tᵀ(J − λ)⁻¹U_t = −ω_s W_t,dᵀ U_t,v / λ², so S(λ) gains P/λ², P = −ω_s Σ_t w_t,d u_t,vᵀ.
+//! Of the 2m eigenvalues of m such modes 2m − 2ρ stay at zero (ρ the number of non-zero rows
+//! of P: the columns of W that reach them) and 2ρ move; those are iterated as free roots, with
+//! no pole of their own, from the small-λ start λ² = eig(−Q S_F(0)⁻¹ E) (P = E Q).
 
 use faer::{c64, MatRef};
 use rayon::prelude::*;
@@ -34,6 +42,44 @@ pub(super) struct Secular<'a> {
     /// The active poles and their terms as separate real and imaginary arrays (padded to a
     /// multiple of [`LANES`] with poles of zero weight), for the vectorised sums.
     packed: Packed,
+    /// The rigid modes' double pole at zero, when the update reaches any.
+    rigid: Option<RigidPole>,
+}
+
+/// The term P/λ² of free rigid-body modes in S(λ) (see the module documentation).
+#[derive(Debug, Clone)]
+pub(super) struct RigidPole {
+    /// P, r × r row-major.
+    pub(super) p: Vec<c64>,
+    /// The rows of P that are not zero (ρ of them).
+    pub(super) rows: Vec<usize>,
+    /// ‖U_v‖_F: the rigid modes' rows of U (velocity states).
+    pub(super) u_velocity_norm: f64,
+}
+
+/// An eigenvector y of the similar form and its coupling s = W̃ᵀy (+ W_dᵀ z_d of the rigid
+/// modes).
+#[derive(Debug, Clone)]
+pub(super) struct Eigenvector {
+    pub(super) y: Vec<c64>,
+    pub(super) coupling: Vec<c64>,
+}
+
+/// The roots of a secular problem: one per pole (in their order), then the free roots of the
+/// rigid modes.
+pub(super) struct Roots {
+    pub(super) values: Vec<c64>,
+    pub(super) free: Vec<c64>,
+    /// A_i(λ_i)⁻¹ of each converged root that was iterated (r × r row-major), for its
+    /// eigenvector.
+    pub(super) inverses: Vec<Option<Vec<c64>>>,
+    pub(super) sweeps: usize,
+}
+
+/// One Aberth correction and the A(λ)⁻¹ it was formed with.
+struct Step {
+    size: c64,
+    inverse: Vec<c64>,
 }
 
 /// Lanes of the vectorised secular sums.
@@ -99,6 +145,7 @@ impl<'a> Secular<'a> {
         u_tilde: MatRef<'a, c64>,
         w_tilde: MatRef<'a, c64>,
         radius: f64,
+        rigid: Option<RigidPole>,
     ) -> Secular<'a> {
         let (n, r) = (poles.len(), u_tilde.ncols());
         let mut terms = vec![c64::new(0.0, 0.0); n * r * r];
@@ -127,7 +174,43 @@ impl<'a> Secular<'a> {
             terms,
             deflated,
             active,
+            rigid,
         }
+    }
+
+    /// [`Self::sums`] with the rigid modes' term P/λ² in A_i and −2P/λ³ in A_i'.
+    fn secular_matrix(
+        &self,
+        i: usize,
+        lambda: c64,
+        roots: Option<(&[f64], &[f64])>,
+    ) -> (Vec<c64>, Vec<c64>, c64) {
+        let (mut a, mut da, pair) = self.sums(i, lambda, roots);
+        if let Some(rigid) = &self.rigid {
+            let inverse_square = (lambda * lambda).inv();
+            let inverse_cube = inverse_square / lambda;
+            for (e, p) in rigid.p.iter().enumerate() {
+                a[e] += p * inverse_square;
+                da[e] -= 2.0 * p * inverse_cube;
+            }
+        }
+        (a, da, pair)
+    }
+
+    /// The Aberth pair terms of the rigid modes' roots for eigenvalue λ (index `own` among
+    /// the free roots, if it is one): their 2m poles at zero, 2m − 2ρ roots at zero and the
+    /// free roots ν_j give 2ρ/λ − Σ_{j≠own} 1/(λ − ν_j).
+    fn rigid_pair_terms(&self, lambda: c64, free: &[c64], own: Option<usize>) -> c64 {
+        let Some(rigid) = &self.rigid else {
+            return c64::new(0.0, 0.0);
+        };
+        let mut sum = c64::new(2.0 * rigid.rows.len() as f64, 0.0) / lambda;
+        for (j, nu) in free.iter().enumerate() {
+            if Some(j) != own {
+                sum -= (lambda - nu).inv();
+            }
+        }
+        sum
     }
 
     /// A_i(λ) and A_i'(λ) (r × r, row-major) and, given the current eigenvalues (packed, see
@@ -209,10 +292,16 @@ impl<'a> Secular<'a> {
         (a, da.iter().map(total).collect(), total(&pair))
     }
 
-    /// The Aberth correction of eigenvalue i at λ.
-    fn correction(&self, i: usize, lambda: c64, roots: (&[f64], &[f64])) -> Option<c64> {
+    /// The Aberth correction of eigenvalue i at λ, with the current free roots `free`.
+    fn correction(
+        &self,
+        i: usize,
+        lambda: c64,
+        roots: (&[f64], &[f64]),
+        free: &[c64],
+    ) -> Option<Step> {
         let r = self.rank;
-        let (a, da, pair) = self.sums(i, lambda, Some(roots));
+        let (a, da, pair) = self.secular_matrix(i, lambda, Some(roots));
         let a_inv = small_inverse(&a, r)?;
         let ui: Vec<c64> = (0..r).map(|b| self.u_tilde[(i, b)]).collect();
         let wi: Vec<c64> = (0..r).map(|b| self.w_tilde[(i, b)]).collect();
@@ -228,22 +317,101 @@ impl<'a> Secular<'a> {
             })
             .sum();
         if q == c64::new(0.0, 0.0) {
-            return Some(c64::new(0.0, 0.0));
+            return Some(Step {
+                size: c64::new(0.0, 0.0),
+                inverse: a_inv,
+            });
         }
-        let denominator = trace + dq / q + pair;
-        let step = denominator.inv();
-        step.is_finite().then_some(step)
+        let denominator = trace + dq / q + pair + self.rigid_pair_terms(lambda, free, None);
+        let size = denominator.inv();
+        size.is_finite().then_some(Step {
+            size,
+            inverse: a_inv,
+        })
+    }
+
+    /// The Aberth correction of free root `own` at λ: no pole is taken out of S.
+    fn free_correction(
+        &self,
+        own: usize,
+        lambda: c64,
+        roots: (&[f64], &[f64]),
+        free: &[c64],
+    ) -> Option<Step> {
+        let r = self.rank;
+        let (a, da, pair) = self.secular_matrix(usize::MAX, lambda, Some(roots));
+        let a_inv = small_inverse(&a, r)?;
+        let trace: c64 = (0..r)
+            .map(|x| {
+                (0..r)
+                    .map(|y| a_inv[x * r + y] * da[y * r + x])
+                    .sum::<c64>()
+            })
+            .sum();
+        let size = (trace + pair + self.rigid_pair_terms(lambda, free, Some(own))).inv();
+        size.is_finite().then_some(Step {
+            size,
+            inverse: a_inv,
+        })
+    }
+
+    /// Start values of the free roots: for small λ, det(λ² S_F(0) + P) = 0 gives λ² = μ for
+    /// the non-zero eigenvalues μ of −S_F(0)⁻¹P, those of the ρ × ρ matrix −Q S_F(0)⁻¹E
+    /// (P = E Q, E the columns of the identity at the non-zero rows); λ = ±√μ.
+    fn free_starts(&self) -> Result<Vec<c64>, EigenError> {
+        let Some(rigid) = &self.rigid else {
+            return Ok(Vec::new());
+        };
+        let r = self.rank;
+        let singular = || EigenError::NotConverged {
+            detail: "the rigid-body modes' secular start is singular".into(),
+        };
+        let (s0, _, _) = self.sums(usize::MAX, c64::new(0.0, 0.0), None);
+        let s0_inv = small_inverse(&s0, r).ok_or_else(singular)?;
+        let rows = &rigid.rows;
+        let g = |a: usize, b: usize| -> c64 {
+            -(0..r)
+                .map(|c| rigid.p[rows[a] * r + c] * s0_inv[c * r + rows[b]])
+                .sum::<c64>()
+        };
+        let mu = match rows.len() {
+            1 => vec![g(0, 0)],
+            2 => {
+                let (trace, det) = (g(0, 0) + g(1, 1), g(0, 0) * g(1, 1) - g(0, 1) * g(1, 0));
+                let root = (trace * trace - 4.0 * det).sqrt();
+                vec![0.5 * (trace + root), 0.5 * (trace - root)]
+            }
+            rho => {
+                return Err(EigenError::Input(format!(
+                    "{rho} update columns reach the rigid-body modes (at most 2 supported)"
+                )))
+            }
+        };
+        if mu
+            .iter()
+            .any(|m| *m == c64::new(0.0, 0.0) || !m.is_finite())
+        {
+            return Err(singular());
+        }
+        Ok(mu
+            .iter()
+            .flat_map(|m| {
+                let root = m.sqrt();
+                [root, -root]
+            })
+            .collect())
     }
 
     /// All eigenvalues (paired with the poles) and the number of sweeps: first with the
     /// members of each complex pair tied as conjugates (half the work), and when that does
     /// not converge (a pair splitting into two real eigenvalues) with every eigenvalue free.
-    pub(super) fn roots(&self) -> Result<(Vec<c64>, usize), EigenError> {
+    pub(super) fn roots(&self) -> Result<Roots, EigenError> {
         self.aberth(true).or_else(|_| self.aberth(false))
     }
 
-    /// The Aberth iteration; `tied`: iterate only one member of each conjugate pair.
-    fn aberth(&self, tied: bool) -> Result<(Vec<c64>, usize), EigenError> {
+    /// The Aberth iteration; `tied`: iterate only one member of each conjugate pair (the free
+    /// roots of rigid modes are always iterated one by one).
+    fn aberth(&self, tied: bool) -> Result<Roots, EigenError> {
         let (n, radius) = (self.poles.len(), self.radius);
         let r = self.rank;
         // Start at the first-order shifts; a real pole starts a little off the real axis
@@ -262,37 +430,72 @@ impl<'a> Secular<'a> {
                 start
             })
             .collect();
+        let mut free = self.free_starts()?;
+        let mut inverses = vec![None; n];
+        // Pending roots: indices below n are the poles', n + j the free root j.
         let mut pending: Vec<usize> = self
             .active
             .iter()
             .copied()
             .filter(|&k| !tied || self.partner[k] >= k)
+            .chain((0..free.len()).map(|j| n + j))
             .collect();
         for sweep in 1..=MAX_SWEEPS {
             let packed = self.packed.roots(&roots);
-            let steps: Vec<(usize, Option<c64>)> = pending
+            let sums = (packed.0.as_slice(), packed.1.as_slice());
+            let steps: Vec<(usize, Option<Step>)> = pending
                 .par_iter()
-                .map(|&i| (i, self.correction(i, roots[i], (&packed.0, &packed.1))))
+                .map(|&i| {
+                    let step = if i < n {
+                        self.correction(i, roots[i], sums, &free)
+                    } else {
+                        self.free_correction(i - n, free[i - n], sums, &free)
+                    };
+                    (i, step)
+                })
                 .collect();
             let mut still = Vec::new();
             for (i, step) in steps {
-                let step = step.ok_or_else(|| EigenError::NotConverged {
+                let current = if i < n { roots[i] } else { free[i - n] };
+                let Step { size, inverse } = step.ok_or_else(|| EigenError::NotConverged {
                     detail: format!(
                         "the secular equation is singular at λ = {:.6e} {:+.6e}i",
-                        roots[i].re, roots[i].im
+                        current.re, current.im
                     ),
                 })?;
-                let value = roots[i] - step;
-                roots[i] = value;
-                if tied && self.partner[i] != i {
-                    roots[self.partner[i]] = value.conj();
+                // The free roots sit at the rigid modes' zero, a near-double root known only to
+                // about √ε of the scale: they converge in absolute terms.
+                let scale = if i < n {
+                    current.norm() + f64::EPSILON * radius
+                } else {
+                    radius
+                };
+                if size.norm() <= CONVERGENCE_TOLERANCE * scale {
+                    // Converged: the eigenvalue stays where A_i(λ)⁻¹ was formed (the step is
+                    // below the tolerance), so its eigenvector can use that inverse.
+                    if i < n {
+                        inverses[i] = Some(inverse);
+                    }
+                    continue;
                 }
-                if step.norm() > CONVERGENCE_TOLERANCE * (value.norm() + f64::EPSILON * radius) {
-                    still.push(i);
+                still.push(i);
+                let value = current - size;
+                if i < n {
+                    roots[i] = value;
+                    if tied && self.partner[i] != i {
+                        roots[self.partner[i]] = value.conj();
+                    }
+                } else {
+                    free[i - n] = value;
                 }
             }
             if still.is_empty() {
-                return Ok((roots, sweep));
+                return Ok(Roots {
+                    values: roots,
+                    free,
+                    inverses,
+                    sweeps: sweep,
+                });
             }
             pending = still;
         }
@@ -304,21 +507,36 @@ impl<'a> Secular<'a> {
         })
     }
 
-    /// Eigenvector y of D + ŨW̃ᵀ for eigenvalue i at λ: y_i = 1 and, with s = A_i(λ)⁻¹ w̃_i,
-    /// y_k = −ũ_kᵀs/(d_k − λ) (zero on deflated poles).
-    pub(super) fn eigenvector(&self, i: usize, lambda: c64) -> Vec<c64> {
+    /// Eigenvector y of D + ŨW̃ᵀ for eigenvalue i at λ, and its coupling s = W̃ᵀy (plus the
+    /// rigid modes' W_dᵀ z_d): y_i = 1 and, with s = A_i(λ)⁻¹ w̃_i, y_k = −ũ_kᵀs/(d_k − λ)
+    /// (zero on deflated poles). The rigid modes' displacement coordinates are u_t,vᵀs/λ².
+    /// `inverse` is A_i(λ)⁻¹ when the iteration kept it.
+    pub(super) fn eigenvector(
+        &self,
+        i: usize,
+        lambda: c64,
+        inverse: Option<&[c64]>,
+    ) -> Eigenvector {
         let (n, r) = (self.poles.len(), self.rank);
         let mut y = vec![c64::new(0.0, 0.0); n];
         y[i] = c64::new(1.0, 0.0);
-        if self.deflated[i] {
-            return y;
-        }
-        let (a, _, _) = self.sums(i, lambda, None);
-        let Some(a_inv) = small_inverse(&a, r) else {
-            return y;
-        };
         let wi: Vec<c64> = (0..r).map(|b| self.w_tilde[(i, b)]).collect();
-        let s = small_matvec(&a_inv, &wi, r);
+        if self.deflated[i] {
+            return Eigenvector { y, coupling: wi };
+        }
+        let computed;
+        let a_inv = match inverse {
+            Some(inverse) => inverse,
+            None => {
+                let (a, _, _) = self.secular_matrix(i, lambda, None);
+                let Some(a_inv) = small_inverse(&a, r) else {
+                    return Eigenvector { y, coupling: wi };
+                };
+                computed = a_inv;
+                &computed
+            }
+        };
+        let s = small_matvec(a_inv, &wi, r);
         for &k in &self.active {
             if k != i {
                 let mut us = c64::new(0.0, 0.0);
@@ -328,15 +546,27 @@ impl<'a> Secular<'a> {
                 y[k] = -us / (self.poles[k] - lambda);
             }
         }
-        y
+        Eigenvector { y, coupling: s }
     }
 
-    /// ‖(D − λ)y + Ũ(W̃ᵀy)‖ / ‖y‖.
-    pub(super) fn residual(&self, y: &[c64], lambda: c64) -> f64 {
+    /// ‖(D − λ)y + Ũ s_y‖ / ‖y‖ with s_y = W̃ᵀy − P s/λ² the coupling of y and of the rigid
+    /// coordinates that s gives; with rigid modes plus the bound ‖U_v‖ ‖s_y − s‖ / ‖y‖ on
+    /// their rows' residual U_v(s_y − s).
+    pub(super) fn residual(&self, vector: &Eigenvector, lambda: c64) -> f64 {
+        let (y, s) = (vector.y.as_slice(), vector.coupling.as_slice());
         let r = self.rank;
-        let wy: Vec<c64> = (0..r)
+        let mut wy: Vec<c64> = (0..r)
             .map(|a| (0..y.len()).map(|k| self.w_tilde[(k, a)] * y[k]).sum())
             .collect();
+        let mut mismatch = 0.0;
+        if let Some(rigid) = &self.rigid {
+            let ps = small_matvec(&rigid.p, s, r);
+            let inverse_square = (lambda * lambda).inv();
+            for a in 0..r {
+                wy[a] -= ps[a] * inverse_square;
+                mismatch += (wy[a] - s[a]).norm_sqr();
+            }
+        }
         let residual: f64 = (0..y.len())
             .map(|k| {
                 let mut uw = c64::new(0.0, 0.0);
@@ -348,6 +578,8 @@ impl<'a> Secular<'a> {
             .sum();
         let norm: f64 = y.iter().map(|v| v.norm_sqr()).sum();
         (residual / norm.max(f64::MIN_POSITIVE)).sqrt()
+            + self.rigid.as_ref().map_or(0.0, |r| r.u_velocity_norm) * mismatch.sqrt()
+                / norm.max(f64::MIN_POSITIVE).sqrt()
     }
 }
 

@@ -24,7 +24,7 @@ use faer::Mat;
 use super::dense::symmetric_eigen;
 use super::factor::PencilAnalysis;
 use super::real_modes::{RealModes, SturmCheck};
-use super::residual_modes::ResidualModes;
+use super::residual_modes::{ResidualLoad, ResidualModes};
 use super::sparse_ops::{dot, matmat, matvec, norm};
 use super::EigenError;
 use crate::fe::SystemMatrices;
@@ -87,7 +87,7 @@ fn restrict(
 }
 
 /// Residual vectors of a component for the loads `loads` (local equation vectors): the block
-/// Krylov sequence R₁ = (K − σM)⁻¹ F, R_{d+1} = (K − σM)⁻¹ M R_d to `depth` blocks (Wilson's
+/// Krylov sequence R₁ = (K − σM)⁻¹ F, R_{d+1} = (K − σM)⁻¹ M R_d to each load's depth (Wilson's
 /// load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982, *Earthq. Eng. Struct. Dyn.* 10),
 /// each M-orthogonalised (twice) against `modes` and the vectors before it, and M-normalised.
 /// With the modes Φ removed, R₁ is the residual flexibility Σ_{k>m} φ_k φ_kᵀ F / (λ_k − σ) and
@@ -96,19 +96,23 @@ fn restrict(
 pub fn residual_vectors(
     component: &SystemMatrices,
     modes: &Mat<f64>,
-    loads: &[Vec<f64>],
+    loads: &[ResidualLoad],
     shift: f64,
-    depth: usize,
 ) -> Result<Mat<f64>, EigenError> {
     let analysis = PencilAnalysis::new(&component.stiffness, &component.mass)?;
     let factor = analysis.factor(shift)?;
     let n = component.size();
     let mass_modes = matmat(&component.mass, modes);
     let mut kept: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
-    let mut block: Vec<Vec<f64>> = loads.to_vec();
-    for _level in 0..depth {
+    // The current block: each right-hand side with the blocks still to come after it.
+    let mut block: Vec<(Vec<f64>, usize)> = loads
+        .iter()
+        .filter(|l| l.depth > 0)
+        .map(|l| (l.vector.clone(), l.depth - 1))
+        .collect();
+    while !block.is_empty() {
         let mut next = Vec::new();
-        for rhs in &block {
+        for (rhs, remaining) in &block {
             let mut x = rhs.clone();
             factor.solve_vector(&mut x);
             let mut mx = vec![0.0; n];
@@ -130,7 +134,9 @@ pub fn residual_vectors(
             if before > 0.0 && after > 1e-8 * before {
                 x.iter_mut().for_each(|v| *v /= after);
                 mx.iter_mut().for_each(|v| *v /= after);
-                next.push(mx.clone());
+                if *remaining > 0 {
+                    next.push((mx.clone(), remaining - 1));
+                }
                 kept.push((x, mx));
             }
         }
@@ -146,18 +152,17 @@ pub fn synthesize(
     components: &[ComponentBasis],
     max_frequency_hz: f64,
 ) -> Result<RealModes, EigenError> {
-    synthesize_with_residual_modes(system, components, max_frequency_hz, &[], 0)
+    synthesize_with_residual_modes(system, components, max_frequency_hz, &[])
         .map(|(modes, _)| modes)
 }
 
 /// [`synthesize`], and the residual modes of the Ritz vectors above `max_frequency_hz` for the
-/// `loads` (equation vectors), `depth` Krylov blocks ([`ResidualModes::from_truncated`]).
+/// `loads`, each to its depth ([`ResidualModes::from_truncated`]).
 pub fn synthesize_with_residual_modes(
     system: &SystemMatrices,
     components: &[ComponentBasis],
     max_frequency_hz: f64,
-    loads: &[Vec<f64>],
-    depth: usize,
+    loads: &[ResidualLoad],
 ) -> Result<(RealModes, ResidualModes), EigenError> {
     let start = Instant::now();
     let n = system.size();
@@ -214,13 +219,12 @@ pub fn synthesize_with_residual_modes(
     let shapes = &psi * &y_selected;
     let eigenvalues: Vec<f64> = selected.iter().map(|&k| values[k]).collect();
     let truncated: Vec<usize> = (0..m).filter(|&k| values[k] >= upper).collect();
-    let residual_modes = if loads.is_empty() || depth == 0 || truncated.is_empty() {
+    let residual_modes = if loads.is_empty() || truncated.is_empty() {
         ResidualModes::none(n)
     } else {
         let y_truncated = Mat::<f64>::from_fn(m, truncated.len(), |i, k| y[(i, truncated[k])]);
         let truncated_values: Vec<f64> = truncated.iter().map(|&k| values[k]).collect();
-        let loads = Mat::<f64>::from_fn(n, loads.len(), |i, j| loads[j][i]);
-        ResidualModes::from_truncated(&psi, &truncated_values, &y_truncated, &loads, depth)?
+        ResidualModes::from_truncated(&psi, &truncated_values, &y_truncated, loads)?
     };
 
     let t = Instant::now();

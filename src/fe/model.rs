@@ -138,8 +138,13 @@ impl Model {
         self.layout.clone().unwrap_or_else(|| DofMap::new(&[], &[]))
     }
 
-    fn layout_ref(&mut self) -> &DofMap {
-        self.layout.get_or_insert_with(|| DofMap::new(&[], &[]))
+    /// The numbering of all DOFs, borrowed; empty (so that any node is unknown) before the
+    /// first node.
+    pub fn layout_ref(&self) -> std::borrow::Cow<'_, DofMap> {
+        match &self.layout {
+            Some(layout) => std::borrow::Cow::Borrowed(layout),
+            None => std::borrow::Cow::Owned(DofMap::new(&[], &[])),
+        }
     }
 
     /// Holds `component` (0..6) of `node` at zero.
@@ -153,18 +158,18 @@ impl Model {
     }
 
     /// The attachment point at `node`.
-    pub fn point_at_node(&mut self, node: usize) -> Result<AttachmentPoint, ModelError> {
-        Ok(AttachmentPoint::at_node(self.layout_ref(), node)?)
+    pub fn point_at_node(&self, node: usize) -> Result<AttachmentPoint, ModelError> {
+        Ok(AttachmentPoint::at_node(&self.layout_ref(), node)?)
     }
 
     /// A point rigidly offset by `offset_m` from structural `node`.
     pub fn point_rigid_offset(
-        &mut self,
+        &self,
         node: usize,
         offset_m: [f64; 3],
     ) -> Result<AttachmentPoint, ModelError> {
         Ok(AttachmentPoint::rigid_offset(
-            self.layout_ref(),
+            &self.layout_ref(),
             node,
             offset_m,
         )?)
@@ -173,7 +178,7 @@ impl Model {
     /// A point at `position_m` tied to the nodes of hexahedron `element` by its shape functions.
     /// Errors when the point lies outside the element (tolerance 1e-6 in natural coordinates).
     pub fn point_in_hexahedron(
-        &mut self,
+        &self,
         element: usize,
         position_m: [f64; 3],
     ) -> Result<AttachmentPoint, ModelError> {
@@ -191,7 +196,7 @@ impl Model {
             })?;
         let weights = hex8_shape_functions(xi);
         Ok(AttachmentPoint::tied(
-            self.layout_ref(),
+            &self.layout_ref(),
             &hex.nodes,
             &weights,
         )?)
@@ -203,7 +208,7 @@ impl Model {
     /// Returns the point, its actual position and the distance moved; errors when it would move
     /// more than 10 mm.
     pub fn point_near_hexahedra(
-        &mut self,
+        &self,
         candidates: &[usize],
         position_m: [f64; 3],
     ) -> Result<(AttachmentPoint, [f64; 3], f64), ModelError> {
@@ -237,7 +242,7 @@ impl Model {
         }
         let nodes = self.hexahedra[element].nodes;
         Ok((
-            AttachmentPoint::tied(self.layout_ref(), &nodes, &weights)?,
+            AttachmentPoint::tied(&self.layout_ref(), &nodes, &weights)?,
             actual,
             distance,
         ))

@@ -17,9 +17,15 @@ use serde::Serialize;
 use super::complex_solve::{BandMode, ComplexSolver, ContactTerm, ReducedSystem};
 use super::config::{ComplexModeMethod, RealModeMethod, StabilityConfig};
 use super::contact::WheelContact;
-use super::model::{build_stability_model, contact_state, NormalForceSource, StabilityModel};
+use super::model::{
+    build_stability_model, contact_points, contact_state, ContactPoints, NormalForceSource,
+    StabilityModel,
+};
 use super::operating_point::{OperatingPoint, WheelInput};
-use super::synthesis::{contact_loads, synthesized_modes, SynthesisSummary, RESIDUAL_MODE_DEPTH};
+use super::synthesis::{
+    contact_loads, synthesized_modes, SynthesisSummary, NODE_RESIDUAL_MODE_DEPTH,
+    RESIDUAL_MODE_DEPTH,
+};
 use crate::eigen::complex_modes::{damping_ratio, normalised};
 use crate::eigen::residual_modes::ResidualModes;
 use crate::eigen::sparse_ops::matmat;
@@ -218,9 +224,13 @@ impl PreparedAnalysis {
                 let residual = ResidualModes::from_system(
                     &system,
                     &real.shapes,
-                    &contact_loads(&built, &system),
+                    &contact_loads(
+                        &built,
+                        &system,
+                        RESIDUAL_MODE_DEPTH,
+                        NODE_RESIDUAL_MODE_DEPTH,
+                    ),
                     -1e-4 * omega * omega,
-                    RESIDUAL_MODE_DEPTH,
                 )
                 .map_err(|e| format!("residual modes: {e}"))?;
                 (real, residual, None)
@@ -251,6 +261,11 @@ impl PreparedAnalysis {
             })
             .collect();
         let reduced = ReducedSystem {
+            normal_stiffness: built
+                .contacts
+                .iter()
+                .map(|c| c.normal_stiffness_n_per_m)
+                .collect(),
             mass: phi.transpose() * &mass_phi,
             damping: project(&system.damping, phi),
             stiffness: project(&system.stiffness, phi),
@@ -281,29 +296,88 @@ impl PreparedAnalysis {
     }
 
     /// Whether `op` under `config` differs from the prepared one only in the friction state
-    /// (μ, traction angles, creep signs, saturation, speed) and the normal forces, so that
-    /// [`Self::analyse`] applies. The contact angles fix the contact points and normals, so
-    /// they must be the prepared ones; without residual modes (none were left above
-    /// f_extract) the normal forces must be too.
+    /// (μ, traction angles, creep signs, saturation, speed), the normal forces and contact
+    /// angles that keep each contact on the nodes it was prepared on, so that
+    /// [`Self::analyse`] applies. Without residual modes (none were left above f_extract) the
+    /// contact angles and normal forces must be the prepared ones.
     pub fn reusable_for(&self, config: &StabilityConfig, op: &OperatingPoint) -> bool {
         let same_config = StabilityConfig {
             mu: self.config.mu,
             ..config.clone()
         } == self.config;
-        let same_contact = |c: &WheelContact, w: &WheelInput| {
-            c.input.contact_angle_deg == w.contact_angle_deg
-                && (self.residual_modes > 0
-                    || w.normal_force_n
-                        .is_some_and(|n| n == c.input.normal_force_n))
+        if !same_config {
+            return false;
+        }
+        if self.residual_modes == 0 {
+            let same = |c: &WheelContact, w: &WheelInput| {
+                c.input.contact_angle_deg == w.contact_angle_deg
+                    && w.normal_force_n == Some(c.input.normal_force_n)
+            };
+            return same(&self.built.contacts[0], &op.high)
+                && same(&self.built.contacts[1], &op.low);
+        }
+        let Ok(state) = contact_state(
+            config,
+            op,
+            &self.built.track,
+            self.built.wheelset.total_mass_kg,
+        ) else {
+            return false;
         };
-        same_config
-            && same_contact(&self.built.contacts[0], &op.high)
-            && same_contact(&self.built.contacts[1], &op.low)
+        (0..2).all(|j| {
+            self.moved_contact(j, &state.contacts[j], state.wheel_y_m[j])
+                .is_ok()
+        })
     }
 
-    /// Analyses the friction state of `op` (traction angles, signs, saturation) and its normal
-    /// forces (given, or from the equilibrium at `mu`) with friction coefficient `mu` on the
-    /// prepared modes. The contact angles must be those the analysis was prepared with.
+    /// The mesh points of contact j at its new state when its contact angle differs from the
+    /// prepared one (`None` when it does not); an error when the new points leave the nodes
+    /// the contact was prepared on or the basis has no residual modes to carry them.
+    fn moved_contact(
+        &self,
+        j: usize,
+        contact: &WheelContact,
+        wheel_y_m: f64,
+    ) -> Result<Option<ContactPoints>, String> {
+        let prepared = &self.built.contacts[j];
+        if contact.input.contact_angle_deg == prepared.input.contact_angle_deg {
+            return Ok(None);
+        }
+        let name = contact.side.group_name();
+        let angles = format!(
+            "the contact angle {}° differs from the prepared {}°",
+            contact.input.contact_angle_deg, prepared.input.contact_angle_deg
+        );
+        if self.residual_modes == 0 {
+            return Err(format!(
+                "{name}: {angles} and the basis has no residual modes: prepare the analysis again"
+            ));
+        }
+        let points = contact_points(
+            &self.built.model,
+            &self.built.track,
+            &self.built.wheelset,
+            contact,
+            wheel_y_m,
+        )?;
+        let nodes = points.nodes(&self.built.model);
+        let prepared_nodes = &self.built.contact_nodes[j];
+        if !nodes
+            .iter()
+            .all(|n| prepared_nodes.binary_search(n).is_ok())
+        {
+            return Err(format!(
+                "{name}: {angles} and moves the contact off the mesh nodes it was prepared on: prepare the analysis again"
+            ));
+        }
+        Ok(Some(points))
+    }
+
+    /// Analyses the friction state of `op` (traction angles, signs, saturation), its normal
+    /// forces (given, or from the equilibrium at `mu`) and contact angles with friction
+    /// coefficient `mu` on the prepared modes. A contact angle may differ from the prepared
+    /// one as long as the contact stays on the mesh nodes it was prepared on
+    /// ([`Self::reusable_for`]).
     pub fn analyse(&self, mu: f64, op: &OperatingPoint) -> Result<StabilityReport, String> {
         self.analyse_with(mu, op, ShareScope::AllModes)
     }
@@ -330,35 +404,41 @@ impl PreparedAnalysis {
         )?;
         let contacts = state.contacts;
         let mut forces = Vec::with_capacity(2);
+        let mut moved_normals = Vec::with_capacity(2);
+        let mut gaps = self.built.contact_point_gaps_m;
         for (j, contact) in contacts.iter().enumerate() {
-            let prepared = &self.built.contacts[j];
-            if contact.input.contact_angle_deg != prepared.input.contact_angle_deg {
-                return Err(format!(
-                    "{}: the contact angle {}° differs from the prepared {}°: prepare the analysis again",
-                    contact.side.group_name(),
-                    contact.input.contact_angle_deg,
-                    prepared.input.contact_angle_deg
-                ));
-            }
-            let coupling = &self.built.model.friction_couplings[j];
-            let h = relative_along(
-                &coupling.force_a,
-                coupling.force_b.as_ref(),
-                contact.creep_direction,
-            );
+            let (h, normal) = match self.moved_contact(j, contact, state.wheel_y_m[j])? {
+                None => {
+                    let coupling = &self.built.model.friction_couplings[j];
+                    let h = relative_along(
+                        &coupling.force_a,
+                        coupling.force_b.as_ref(),
+                        contact.creep_direction,
+                    );
+                    (h, None)
+                }
+                Some(points) => {
+                    gaps[j] = points.gap_m;
+                    let (wheel, rail) = (&points.wheel, Some(&points.rail));
+                    let g = relative_along(wheel, rail, contact.normal);
+                    let h = relative_along(wheel, rail, contact.creep_direction);
+                    (h, Some(project_functional(&self.system, phi, &g)))
+                }
+            };
             forces.push(project_functional(&self.system, phi, &h));
+            moved_normals.push(normal);
         }
         let terms: Vec<ContactTerm> = forces
             .iter()
             .zip(&contacts)
-            .zip(&self.built.contacts)
-            .map(|((creep_force, contact), prepared)| ContactTerm {
+            .zip(&moved_normals)
+            .map(|((creep_force, contact), moved)| ContactTerm {
                 friction_coefficient: contact.input.saturation
                     * mu
                     * contact.normal_stiffness_n_per_m,
                 creep_force,
-                normal_stiffness_change: contact.normal_stiffness_n_per_m
-                    - prepared.normal_stiffness_n_per_m,
+                normal_stiffness: contact.normal_stiffness_n_per_m,
+                moved_normal: moved.as_deref(),
             })
             .collect();
         let band = &self.config.solver;
@@ -403,7 +483,11 @@ impl PreparedAnalysis {
             .iter()
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
         let mut warnings = self.real_mode_warnings.clone();
-        if self.residual_modes == 0 && terms.iter().any(|t| t.normal_stiffness_change != 0.0) {
+        let springs_changed = contacts
+            .iter()
+            .zip(&self.built.contacts)
+            .any(|(c, p)| c.normal_stiffness_n_per_m != p.normal_stiffness_n_per_m);
+        if self.residual_modes == 0 && springs_changed {
             warnings.push(
                 "the normal forces differ from the prepared model's and its basis has no residual modes: the changed contact springs miss their static flexibility; prepare the analysis at these forces".to_string(),
             );
@@ -442,7 +526,7 @@ impl PreparedAnalysis {
             modes,
             contacts,
             normal_force_source: state.normal_force_source,
-            contact_point_gaps_m: self.built.contact_point_gaps_m,
+            contact_point_gaps_m: gaps,
             operating_point: *op,
             config,
             solve: summary,

@@ -2,21 +2,24 @@
 //!
 //! In modal coordinates the friction is a sum of rank-one stiffness terms
 //! K_f = Σ_j c_j h_j g_jᵀ (c_j = s_j μ k_n,j, h_j = Φᵀ × the creep-force direction at contact j,
-//! g_j = Φᵀ × its normal displacement; model.md), and a change Δk_j of a contact's normal
-//! stiffness (a new normal force) adds Δk_j g_j g_jᵀ: both are (c_j h_j + Δk_j g_j) g_jᵀ. So
-//! the companion matrix of a friction state is A = A₀ + U Wᵀ with A₀ the friction-free
-//! companion, W = [g_j; 0] fixed by the contact geometry and
-//! U = [0; −M⁻¹(c_j h_j + Δk_j g_j)/ω_s] (see [`Companion::stiffness_column`]). With
-//! [`ComplexModeMethod::LowRankUpdate`] A₀ is diagonalised once and every friction state is
-//! solved from the 2 × 2 secular determinant ([`crate::eigen::low_rank_update`]) in O(n²);
-//! when the decomposition or an update fails its checks the state is solved densely and the
-//! report says so. [`ComplexModeMethod::Dense`] solves every state densely.
+//! g_j = Φᵀ × its normal displacement; model.md), and a change of a contact's normal stiffness
+//! from the prepared k₀,j (a new normal force) adds (k_j − k₀,j) g_j g_jᵀ: both are
+//! (c_j h_j + Δk_j g_j) g_jᵀ. A contact that moved (a new contact angle: a new point and
+//! normal g'_j within the nodes the residual modes cover) replaces its prepared spring:
+//! −k₀,j g_j g_jᵀ + (c_j h_j + k_j g'_j) g'_jᵀ, two rank-one terms. So the companion matrix of a
+//! friction state is A = A₀ + U Wᵀ with A₀ the friction-free companion of the prepared
+//! contacts, W = [g; 0] (one column per term) and U = [0; −M⁻¹(stiffness column)/ω_s] (see
+//! [`Companion::stiffness_column`]). With [`ComplexModeMethod::LowRankUpdate`] A₀ is
+//! diagonalised once and every friction state is solved from the r × r secular determinant
+//! (r = 2 to 4; [`crate::eigen::low_rank_update`]) in O(n²); when the decomposition or an
+//! update fails its checks the state is solved densely and the report says so.
+//! [`ComplexModeMethod::Dense`] solves every state densely.
 
 use faer::{c64, Mat, MatRef};
 
 use super::config::ComplexModeMethod;
 use crate::eigen::complex_modes::{companion_modes, damping_ratio, frequency_hz, Companion};
-use crate::eigen::low_rank_update::{Diagonalised, Selection};
+use crate::eigen::low_rank_update::{Diagonalised, RigidCoupling, Selection};
 use crate::eigen::real_schur::real_eigen;
 use crate::eigen::ComplexMode;
 
@@ -32,27 +35,54 @@ use crate::eigen::ComplexMode;
 /// the defaults (entries above 1e−9 only in the 84.5 Hz cluster).
 const SIMILARITY_TOLERANCE: f64 = 1e-6;
 
-/// One contact's stiffness terms (c h + Δk g) gᵀ in modal coordinates: the friction c h gᵀ
-/// and the change Δk g gᵀ of its normal spring from the prepared one; g is the prepared
-/// normal.
+/// One contact's stiffness terms in modal coordinates: the friction c h g'ᵀ and its normal
+/// spring k g' g'ᵀ in place of the prepared k₀ g gᵀ, with g' = g unless the contact moved.
 #[derive(Debug, Clone, Copy)]
 pub struct ContactTerm<'a> {
     /// c = s μ k_n (N/m).
     pub friction_coefficient: f64,
     /// h = Φᵀ × the creep-force direction.
     pub creep_force: &'a [f64],
-    /// Δk = k_n − k_n,prepared (N/m).
-    pub normal_stiffness_change: f64,
+    /// k_n (N/m).
+    pub normal_stiffness: f64,
+    /// g' = Φᵀ × the normal displacement at the moved contact point, or `None` when the point
+    /// and normal are the prepared ones.
+    pub moved_normal: Option<&'a [f64]>,
 }
 
-impl ContactTerm<'_> {
-    /// c h + Δk g for the contact's normal g.
-    fn column(&self, normal: &[f64]) -> Vec<f64> {
-        self.creep_force
-            .iter()
-            .zip(normal)
-            .map(|(h, g)| self.friction_coefficient * h + self.normal_stiffness_change * g)
-            .collect()
+/// A rank-one stiffness term a bᵀ; `b` `None` is the contact's prepared normal g.
+struct StiffnessTerm<'a> {
+    a: Vec<f64>,
+    b: Option<&'a [f64]>,
+}
+
+impl<'a> ContactTerm<'a> {
+    /// The rank-one terms that turn the prepared spring k₀ g gᵀ into this state:
+    /// (c h + (k − k₀) g) gᵀ in place, or −k₀ g gᵀ and (c h + k g') g'ᵀ for a moved contact.
+    fn stiffness_terms(&self, normal: &[f64], prepared_stiffness: f64) -> Vec<StiffnessTerm<'a>> {
+        let combine = |g: &[f64], k: f64| -> Vec<f64> {
+            self.creep_force
+                .iter()
+                .zip(g)
+                .map(|(h, g)| self.friction_coefficient * h + k * g)
+                .collect()
+        };
+        match self.moved_normal {
+            None => vec![StiffnessTerm {
+                a: combine(normal, self.normal_stiffness - prepared_stiffness),
+                b: None,
+            }],
+            Some(moved) => vec![
+                StiffnessTerm {
+                    a: normal.iter().map(|g| -prepared_stiffness * g).collect(),
+                    b: None,
+                },
+                StiffnessTerm {
+                    a: combine(moved, self.normal_stiffness),
+                    b: Some(moved),
+                },
+            ],
+        }
     }
 }
 
@@ -100,6 +130,8 @@ pub struct ComplexSolution {
 /// The projected system M_r, C_r, K_r (friction-free) and the contact normals g_j.
 #[derive(Debug, Clone)]
 pub struct ReducedSystem {
+    /// k₀,j: the stiffness (N/m) of each contact spring in K_r.
+    pub normal_stiffness: Vec<f64>,
     /// M_r = ΦᵀMΦ.
     pub mass: Mat<f64>,
     /// C_r = ΦᵀCΦ.
@@ -147,6 +179,37 @@ struct FrictionFreeSpectrum {
     /// A₀[R, R] and its eigenvalues and (unit) eigenvectors.
     passive_block: Mat<f64>,
     passive_modes: Vec<(c64, Vec<c64>)>,
+    /// Which passive mode (index into the passive displacements) each of `passive_modes`
+    /// belongs to.
+    passive_mode_of: Vec<usize>,
+    /// Whether each passive mode is a free rigid-body mode: K, C and its rows of A₀ vanish
+    /// too, so its block is the Jordan block [0 ω_s; 0 0]. A moved contact may reach these
+    /// (a rigid motion free at the prepared contacts is not at moved ones).
+    rigid: Vec<bool>,
+}
+
+/// A moved contact's normal displacement below this times max|g'| on an elastic passive mode
+/// counts as zero. Such modes are passive by symmetry (wheel modes with a node line through
+/// the contacts), and their computed shapes carry rounding of about 1e−10 of max|g| there, at
+/// the prepared point as at a moved one (measured 3e−10 at the defaults); neglecting the
+/// entry leaves the block-triangular form broken by that much, which moves an eigenvalue only
+/// at second order (times the friction coupling over the gap to the passive mode).
+const MOVED_PASSIVE_TOLERANCE: f64 = 1e-8;
+
+/// Every contact's rank-one stiffness terms, each with the index of its contact.
+fn stiffness_terms<'a>(
+    terms: &[ContactTerm<'a>],
+    system: &ReducedSystem,
+) -> Vec<(usize, StiffnessTerm<'a>)> {
+    terms
+        .iter()
+        .enumerate()
+        .flat_map(|(j, term)| {
+            term.stiffness_terms(&system.normals[j], system.normal_stiffness[j])
+                .into_iter()
+                .map(move |t| (j, t))
+        })
+        .collect()
 }
 
 /// Couplings below this times max|A₀| (or max|g|) count as zero when finding passive modes.
@@ -209,21 +272,20 @@ impl ComplexSolver {
     ) -> Result<ComplexSolution, String> {
         let in_band = |f: f64| f >= band_hz.0 && f <= band_hz.1;
         let fallback = match (&self.update, self.method) {
-            (Ok(spectrum), _) => {
-                match spectrum.solve(terms, &self.system.normals, &in_band, select) {
-                    Ok(solution) => return Ok(solution),
-                    Err(reason) => Some(reason),
-                }
-            }
+            (Ok(spectrum), _) => match spectrum.solve(terms, &self.system, &in_band, select) {
+                Ok(solution) => return Ok(solution),
+                Err(reason) => Some(reason),
+            },
             (Err(_), ComplexModeMethod::Dense) => None,
             (Err(reason), ComplexModeMethod::LowRankUpdate) => Some(reason.clone()),
         };
         let system = &self.system;
         let mut k_total = system.stiffness.clone();
-        for (term, g) in terms.iter().zip(&system.normals) {
-            for (a, ha) in term.column(g).iter().enumerate() {
-                for (b, gb) in g.iter().enumerate() {
-                    k_total[(a, b)] += ha * gb;
+        for (j, term) in stiffness_terms(terms, system) {
+            let b = term.b.unwrap_or(&system.normals[j]);
+            for (i, ai) in term.a.iter().enumerate() {
+                for (j, bj) in b.iter().enumerate() {
+                    k_total[(i, j)] += ai * bj;
                 }
             }
         }
@@ -316,6 +378,27 @@ impl FrictionFreeSpectrum {
             .map_err(|e| e.to_string())?;
             values.into_iter().zip(vectors).collect()
         };
+        let modes = passive.len() / 2;
+        let passive_mode_of = passive_modes
+            .iter()
+            .map(|(_, v): &(c64, Vec<c64>)| {
+                let state = (0..v.len())
+                    .max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm()))
+                    .unwrap_or(0);
+                state % modes.max(1)
+            })
+            .collect();
+        let a_max = a0.norm_max();
+        let small = |x: f64| x.abs() <= PASSIVE_TOLERANCE * a_max;
+        let rigid = passive[..modes]
+            .iter()
+            .map(|&k| {
+                let rows_vanish = [k, n + k]
+                    .iter()
+                    .all(|&i| (0..2 * n).all(|j| j == k || j == n + k || small(a0[(i, j)])));
+                rows_vanish && small(a0[(n + k, k)]) && small(a0[(n + k, n + k)])
+            })
+            .collect();
         Ok(FrictionFreeSpectrum {
             companion,
             active,
@@ -326,43 +409,102 @@ impl FrictionFreeSpectrum {
             passive_from_active,
             passive_block,
             passive_modes,
+            passive_mode_of,
+            rigid,
         })
     }
 
-    /// The band modes of the contact terms `terms`; `normals` are the g_j over all modes of
-    /// the reduced system this spectrum was built from.
+    /// The band modes of the contact terms `terms` on `system`, the reduced system this
+    /// spectrum was built from.
     fn solve(
         &self,
         terms: &[ContactTerm<'_>],
-        normals: &[Vec<f64>],
+        system: &ReducedSystem,
         in_band: &dyn Fn(f64) -> bool,
         select: VectorSelection<'_>,
     ) -> Result<ComplexSolution, String> {
         let n = self.companion.coordinates();
-        let mut u_full = Mat::<f64>::zeros(2 * n, terms.len());
-        for (j, (term, g)) in terms.iter().zip(normals).enumerate() {
-            let column = self.companion.stiffness_column(&term.column(g));
+        let active_modes = self.active.len() / 2;
+        let passive_modes = self.passive.len() / 2;
+        let stiffness = stiffness_terms(terms, system);
+        let rank = stiffness.len();
+        let mut u_full = Mat::<f64>::zeros(2 * n, rank);
+        let mut w = Mat::<f64>::zeros(self.active.len(), rank);
+        let mut w_tilde = Mat::<c64>::zeros(self.active.len(), rank);
+        let mut moved = Vec::new();
+        // Rigid passive modes that a moved contact reaches, and their rows of W (moved columns
+        // only: the prepared normals vanish on passive modes).
+        let mut touched: Vec<usize> = Vec::new();
+        for (c, (j, term)) in stiffness.iter().enumerate() {
+            let column = self.companion.stiffness_column(&term.a);
             for (i, value) in column.into_iter().enumerate() {
-                u_full[(i, j)] = value;
+                u_full[(i, c)] = value;
+            }
+            match term.b {
+                None => {
+                    w.col_mut(c).copy_from(self.w.col(*j));
+                    w_tilde.col_mut(c).copy_from(self.w_tilde.col(*j));
+                }
+                Some(b) => {
+                    let g_max = b.iter().map(|x| x.abs()).fold(0.0, f64::max);
+                    for (p, &k) in self.passive[..passive_modes].iter().enumerate() {
+                        let reach = b[k].abs();
+                        if self.rigid[p] && reach > PASSIVE_TOLERANCE * g_max {
+                            if !touched.contains(&p) {
+                                touched.push(p);
+                            }
+                        } else if !self.rigid[p] && reach > MOVED_PASSIVE_TOLERANCE * g_max {
+                            return Err("the moved contact point moves an elastic mode that was passive at the prepared one".into());
+                        }
+                    }
+                    for (i, &state) in self.active[..active_modes].iter().enumerate() {
+                        w[(i, c)] = b[state];
+                    }
+                    moved.push(c);
+                }
+            }
+        }
+        touched.sort_unstable();
+        let w_rigid = Mat::<f64>::from_fn(touched.len(), rank, |t, c| match stiffness[c].1.b {
+            Some(b) => b[self.passive[touched[t]]],
+            None => 0.0,
+        });
+        let u_rigid = Mat::<f64>::from_fn(touched.len(), rank, |t, c| {
+            u_full[(self.passive[passive_modes + touched[t]], c)]
+        });
+        let rigid = (!touched.is_empty()).then(|| RigidCoupling {
+            omega_s: self.companion.omega_s,
+            w_displacement: w_rigid.as_ref(),
+            u_velocity: u_rigid.as_ref(),
+        });
+        if !moved.is_empty() {
+            let columns = Mat::<f64>::from_fn(w.nrows(), moved.len(), |i, m| w[(i, moved[m])]);
+            let projected = self.diagonal.project_right(columns.as_ref());
+            for (m, &c) in moved.iter().enumerate() {
+                w_tilde.col_mut(c).copy_from(projected.col(m));
             }
         }
         let pick = |states: &[usize]| {
-            Mat::<f64>::from_fn(states.len(), terms.len(), |i, j| u_full[(states[i], j)])
+            Mat::<f64>::from_fn(states.len(), rank, |i, j| u_full[(states[i], j)])
         };
         let (u, u_passive) = (pick(&self.active), pick(&self.passive));
         let band = |l: &c64| l.im > 0.0 && in_band(frequency_hz(*l));
+        // The touched rigid modes' eigenvalues are the update's (its rigid values), no longer
+        // the passive block's.
         let passive_in_band: Vec<usize> = (0..self.passive_modes.len())
-            .filter(|&k| band(&self.passive_modes[k].0))
+            .filter(|&k| {
+                band(&self.passive_modes[k].0) && !touched.contains(&self.passive_mode_of[k])
+            })
             .collect();
         let mut active_in_band = Vec::new();
         let mut wanted = Vec::new();
-        let active_modes = self.active.len() / 2;
         let updated = self
             .diagonal
             .update(
                 u.as_ref(),
-                self.w.as_ref(),
-                self.w_tilde.as_ref(),
+                w.as_ref(),
+                w_tilde.as_ref(),
+                rigid,
                 0..active_modes,
                 |values| {
                     active_in_band = (0..values.len()).filter(|&k| band(&values[k])).collect();
@@ -384,6 +526,12 @@ impl FrictionFreeSpectrum {
                 },
             )
             .map_err(|e| e.to_string())?;
+        if let Some(l) = updated.rigid_values.iter().find(|l| band(l)) {
+            return Err(format!(
+                "a rigid-body mode of the wheelset moved into the band ({:.1} Hz)",
+                frequency_hz(*l)
+            ));
+        }
         let lambdas: Vec<c64> = updated
             .vector_indices
             .iter()
@@ -392,15 +540,13 @@ impl FrictionFreeSpectrum {
         let passive = if self.passive.is_empty() {
             Mat::<c64>::zeros(0, lambdas.len())
         } else {
-            let w_tilde_y = self.w_tilde.transpose() * &updated.coordinates;
             self.passive_responses(
                 &lambdas,
                 updated.coordinates.as_ref(),
-                w_tilde_y.as_ref(),
+                updated.couplings.as_ref(),
                 u_passive.as_ref(),
             )?
         };
-        let passive_modes = self.passive.len() / 2;
         let mut vectors = updated.vector_indices.iter().enumerate().map(|(c, _)| {
             let mut coordinates = vec![c64::new(0.0, 0.0); n];
             for (i, &state) in self.active[..active_modes].iter().enumerate() {
@@ -446,22 +592,24 @@ impl FrictionFreeSpectrum {
         })
     }
 
-    /// The displacement part of z_R = (λ − A_RR)⁻¹ A_RF z_F for the active eigenvectors of
-    /// coordinates Y (z_F = V y, one column per mode, eigenvalues `lambdas`), with
-    /// A_RF = A₀[R, F] + U_R W_Fᵀ. A_RR is block diagonal (each passive mode couples only its
-    /// own two states), so each mode's block is solved by Cramer's rule.
+    /// The displacement part of z_R = (λ − A_RR)⁻¹ (A₀[R, F] z_F + U_R s) for the active
+    /// eigenvectors of coordinates Y (z_F = V y, one column per mode, eigenvalues `lambdas`)
+    /// and their couplings s = Wᵀz (columns of `couplings`: W_Fᵀ z_F, plus W_rᵀ z_r of the
+    /// rigid modes a moved contact reaches, which this gives too). A_RR is block diagonal
+    /// (each passive mode couples only its own two states), so each mode's block is solved by
+    /// Cramer's rule.
     fn passive_responses(
         &self,
         lambdas: &[c64],
         y: MatRef<'_, c64>,
-        w_tilde_y: MatRef<'_, c64>,
+        couplings: MatRef<'_, c64>,
         u_passive: MatRef<'_, f64>,
     ) -> Result<Mat<c64>, String> {
         let modes = self.passive.len() / 2;
         let u_passive = Mat::<c64>::from_fn(u_passive.nrows(), u_passive.ncols(), |i, j| {
             c64::new(u_passive[(i, j)], 0.0)
         });
-        let rhs = &self.passive_from_active * y + &u_passive * w_tilde_y;
+        let rhs = &self.passive_from_active * y + &u_passive * couplings;
         let b = &self.passive_block;
         let mut out = Mat::<c64>::zeros(modes, lambdas.len());
         for (c, &lambda) in lambdas.iter().enumerate() {

@@ -7,6 +7,7 @@ use super::config::StabilityConfig;
 use super::contact::{wheel_contact, WheelContact};
 use super::operating_point::{equilibrium_normal_forces, ContactLever, OperatingPoint, WheelInput};
 use crate::fe::discrete::{FrictionCoupling, SpringDashpot};
+use crate::fe::point::AttachmentPoint;
 use crate::fe::Model;
 use crate::track::chn60::HEIGHT_MM;
 use crate::track::{build_track, Track};
@@ -45,6 +46,10 @@ pub struct StabilityModel {
     /// Indices in `model.springs` of the high and low contact springs (the only springs that
     /// join the wheelset to the track).
     pub contact_springs: [usize; 2],
+    /// Each contact's location on the mesh: the nodes its wheel and rail points are tied to
+    /// (sorted). A contact that moves within them (a new contact angle) keeps its residual
+    /// modes exact, since those cover unit loads at all their DOFs.
+    pub contact_nodes: [Vec<usize>; 2],
 }
 
 /// The two contacts of an operating point on a built track: their geometry, normal forces
@@ -146,6 +151,60 @@ pub fn contact_state(
     })
 }
 
+/// Where one contact acts on the mesh.
+#[derive(Debug, Clone)]
+pub struct ContactPoints {
+    /// The point on the wheel tread (tied to its hexahedron).
+    pub wheel: AttachmentPoint,
+    /// The point on the rail head (a rigid offset from a beam node, or tied to a hexahedron).
+    pub rail: AttachmentPoint,
+    /// Lateral and vertical gap (m) from the rail point to the meshed wheel point.
+    pub gap_m: [f64; 2],
+}
+
+/// Attachment weights at or below this do not tie a point to a node (shape functions of the
+/// far nodes of an element evaluate to rounding on its faces).
+const NEGLIGIBLE_WEIGHT: f64 = 1e-9;
+
+impl ContactPoints {
+    /// The nodes the two points are tied to, sorted: the contact's location on the mesh.
+    pub fn nodes(&self, model: &Model) -> Vec<usize> {
+        let layout = model.layout_ref();
+        let mut nodes: Vec<usize> = [&self.wheel, &self.rail]
+            .iter()
+            .flat_map(|p| p.components.iter().flatten())
+            .filter(|(_, w)| w.abs() > NEGLIGIBLE_WEIGHT)
+            .map(|&(dof, _)| layout.node_and_component(dof).0)
+            .collect();
+        nodes.sort_unstable();
+        nodes.dedup();
+        nodes
+    }
+}
+
+/// The mesh points of `contact` (wheel point at lateral position `wheel_y_m`) in `model`.
+pub fn contact_points(
+    model: &Model,
+    track: &Track,
+    wheelset: &WheelsetMesh,
+    contact: &WheelContact,
+    wheel_y_m: f64,
+) -> Result<ContactPoints, String> {
+    let (rail, rail_at, _) = track
+        .rail(contact.side)
+        .attach(model, rail_point(contact), 0.0)
+        .map_err(|e| e.to_string())?;
+    let (element, tread) = wheelset.contact_element(contact.side, wheel_y_m);
+    let wheel = model
+        .point_in_hexahedron(element, tread)
+        .map_err(|e| e.to_string())?;
+    Ok(ContactPoints {
+        wheel,
+        rail,
+        gap_m: [tread[1] - rail_at[1], tread[2] - rail_at[2]],
+    })
+}
+
 /// The contact's point on the rail section (y_s toward the field, z_s up; m).
 fn rail_point(c: &WheelContact) -> [f64; 2] {
     [c.rail_offset_m, HEIGHT_MM * 1e-3 - c.rail_depth_m]
@@ -185,31 +244,26 @@ pub fn build_stability_model(
     } = contact_state(config, op, &track, wheelset.total_mass_kg)?;
     let mut gaps = [[0.0; 2]; 2];
     let mut contact_springs = [0; 2];
+    let mut contact_nodes = [Vec::new(), Vec::new()];
     for (j, contact) in contacts.iter().enumerate() {
-        let (rail_attachment, rail_at, _) = track
-            .rail(contact.side)
-            .attach(&mut model, rail_point(contact), 0.0)
-            .map_err(|e| e.to_string())?;
-        let (element, tread) = wheelset.contact_element(contact.side, wheel_y[j]);
-        let wheel_attachment = model
-            .point_in_hexahedron(element, tread)
-            .map_err(|e| e.to_string())?;
-        gaps[j] = [tread[1] - rail_at[1], tread[2] - rail_at[2]];
+        let points = contact_points(&model, &track, &wheelset, contact, wheel_y[j])?;
+        gaps[j] = points.gap_m;
+        contact_nodes[j] = points.nodes(&model);
         let k_n = contact.normal_stiffness_n_per_m;
         contact_springs[j] = model.springs.len();
         model.springs.push(SpringDashpot {
-            a: wheel_attachment.clone(),
-            b: Some(rail_attachment.clone()),
+            a: points.wheel.clone(),
+            b: Some(points.rail.clone()),
             direction: contact.normal,
             stiffness_n_per_m: k_n,
             damping_n_s_per_m: 0.0,
         });
         model.friction_couplings.push(FrictionCoupling {
-            force_a: wheel_attachment.clone(),
-            force_b: Some(rail_attachment.clone()),
+            force_a: points.wheel.clone(),
+            force_b: Some(points.rail.clone()),
             tangent: contact.creep_direction,
-            normal_a: wheel_attachment,
-            normal_b: Some(rail_attachment),
+            normal_a: points.wheel,
+            normal_b: Some(points.rail),
             normal: contact.normal,
             coefficient_n_per_m: contact.input.saturation * config.mu * k_n,
         });
@@ -222,5 +276,6 @@ pub fn build_stability_model(
         normal_force_source: source,
         contact_point_gaps_m: gaps,
         contact_springs,
+        contact_nodes,
     })
 }

@@ -3,10 +3,11 @@
 //! contact springs, so each is solved alone — its modes do not depend on the operating point
 //! and are cached on disk — and the coupled modes follow from a small Rayleigh–Ritz problem on
 //! the component modes plus the residual vectors of unit loads at the four contact points
-//! (three directions each, four Krylov blocks). The Ritz vectors above f_extract leave
-//! behind the residual modes of the same loads ([`crate::eigen::residual_modes`]): the
-//! contacts' static flexibility, kept beside the modes so that a changed contact spring
-//! projects exactly at zero frequency.
+//! (three directions each, four Krylov blocks) and at every DOF of the nodes the contacts are
+//! tied to (one block). The Ritz vectors above f_extract leave behind the residual modes of
+//! the same loads ([`crate::eigen::residual_modes`]): the contacts' static flexibility, kept
+//! beside the modes so that a changed contact spring, or a contact point moved within its
+//! nodes, projects exactly at zero frequency.
 
 use std::time::Instant;
 
@@ -14,12 +15,12 @@ use faer::Mat;
 
 use super::config::StabilityConfig;
 use super::model::StabilityModel;
-use crate::eigen::residual_modes::ResidualModes;
+use crate::eigen::residual_modes::{ResidualLoad, ResidualModes};
 use crate::eigen::synthesis::{
     residual_vectors, sub_system, synthesize_with_residual_modes, ComponentBasis,
 };
 use crate::eigen::{mode_cache, real_modes_with_progress, Progress, RealModeSettings, RealModes};
-use crate::fe::point::relative_along;
+use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
 use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
 
@@ -40,6 +41,17 @@ pub struct SynthesisSummary {
 /// Krylov blocks of the coupled residual modes (of the Ritz vectors above f_extract) per
 /// contact load.
 pub const RESIDUAL_MODE_DEPTH: usize = 2;
+
+/// Krylov blocks of the components' residual vectors per unit load at a DOF of a contact's
+/// nodes: the static response and one dynamic correction (with the static one alone, the
+/// heavily damped track modes, ξ 2–4, differed from the whole-model Lanczos by 2.8e−6 in f on
+/// the small test model; with two, 2.2e−7, as without these loads).
+const NODE_RESIDUAL_DEPTH: usize = 2;
+
+/// Krylov blocks of the coupled residual modes per unit load at a DOF of a contact's nodes:
+/// the static flexibility, which makes a contact point moved within its nodes exact at zero
+/// frequency.
+pub const NODE_RESIDUAL_MODE_DEPTH: usize = 1;
 
 /// One component of the synthesis.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -86,7 +98,7 @@ pub fn synthesized_modes(
     let omega_cut = 2.0 * std::f64::consts::PI * cutoff_hz;
     // Near-static (1 % of the cutoff frequency), only to keep the free wheelset regular.
     let static_shift = -1e-4 * omega_cut * omega_cut;
-    let loads = contact_loads(built, &free);
+    let loads = contact_loads(built, &free, RESIDUAL_DEPTH, NODE_RESIDUAL_DEPTH);
     let cache_dir = config
         .solver
         .component_cache
@@ -126,19 +138,16 @@ pub fn synthesized_modes(
                 modes
             }
         };
-        let local_loads: Vec<Vec<f64>> = loads
+        let local_loads: Vec<ResidualLoad> = loads
             .iter()
-            .map(|g| equations.iter().map(|&e| g[e]).collect::<Vec<f64>>())
-            .filter(|g: &Vec<f64>| g.iter().any(|&v| v != 0.0))
+            .map(|load| ResidualLoad {
+                vector: equations.iter().map(|&e| load.vector[e]).collect(),
+                depth: load.depth,
+            })
+            .filter(|load| load.vector.iter().any(|&v| v != 0.0))
             .collect();
-        let residual = residual_vectors(
-            &component,
-            &modes.shapes,
-            &local_loads,
-            static_shift,
-            RESIDUAL_DEPTH,
-        )
-        .map_err(|e| format!("{name} residual vectors: {e}"))?;
+        let residual = residual_vectors(&component, &modes.shapes, &local_loads, static_shift)
+            .map_err(|e| format!("{name} residual vectors: {e}"))?;
         let (n, m, r) = (equations.len(), modes.len(), residual.ncols());
         modes_before += m;
         let vectors = Mat::from_fn(n, m + r, |i, k| {
@@ -159,15 +168,10 @@ pub fn synthesized_modes(
         bases.push(ComponentBasis { equations, vectors });
     }
     let ritz_size = bases.iter().map(|b| b.vectors.ncols()).sum();
-    let loads = contact_loads(built, system);
-    let (modes, residual_modes) = synthesize_with_residual_modes(
-        system,
-        &bases,
-        config.solver.f_extract_hz,
-        &loads,
-        RESIDUAL_MODE_DEPTH,
-    )
-    .map_err(|e| e.to_string())?;
+    let loads = contact_loads(built, system, RESIDUAL_MODE_DEPTH, NODE_RESIDUAL_MODE_DEPTH);
+    let (modes, residual_modes) =
+        synthesize_with_residual_modes(system, &bases, config.solver.f_extract_hz, &loads)
+            .map_err(|e| e.to_string())?;
     Ok((
         modes,
         residual_modes,
@@ -210,9 +214,27 @@ fn check_uncoupled(free: &SystemMatrices, in_wheelset: &[bool]) -> Result<(), St
     Ok(())
 }
 
-/// Unit loads along x, y and z at the wheel and rail points of both contacts, as equation
-/// vectors (each touches one component only).
-pub fn contact_loads(built: &StabilityModel, system: &SystemMatrices) -> Vec<Vec<f64>> {
+/// The loads whose residual flexibility the basis carries: unit loads along x, y and z at the
+/// wheel and rail points of both contacts, to `point_depth` Krylov blocks, and a unit load at
+/// every DOF of the nodes each contact is tied to (its location on the mesh), to `node_depth`
+/// blocks, so that a contact point moved within them (a new contact angle) is statically
+/// exact too.
+/// Equation vectors; each touches one component only.
+pub fn contact_loads(
+    built: &StabilityModel,
+    system: &SystemMatrices,
+    point_depth: usize,
+    node_depth: usize,
+) -> Vec<ResidualLoad> {
+    let unit_load = |combination: DofCombination| {
+        let mut load = vec![0.0; system.size()];
+        for (dof, w) in combination {
+            if let Some(eq) = system.dofs.equation(dof) {
+                load[eq] += w;
+            }
+        }
+        load
+    };
     let mut loads = Vec::new();
     for coupling in &built.model.friction_couplings {
         for point in [Some(&coupling.normal_a), coupling.normal_b.as_ref()]
@@ -222,13 +244,21 @@ pub fn contact_loads(built: &StabilityModel, system: &SystemMatrices) -> Vec<Vec
             for axis in 0..3 {
                 let mut direction = [0.0; 3];
                 direction[axis] = 1.0;
-                let mut load = vec![0.0; system.size()];
-                for (dof, w) in relative_along(point, None, direction) {
-                    if let Some(eq) = system.dofs.equation(dof) {
-                        load[eq] += w;
-                    }
-                }
-                loads.push(load);
+                loads.push(ResidualLoad {
+                    vector: unit_load(relative_along(point, None, direction)),
+                    depth: point_depth,
+                });
+            }
+        }
+    }
+    let layout = built.model.layout_ref();
+    for &node in built.contact_nodes.iter().flatten() {
+        for dof in (0..6).map_while(|c| layout.dof(node, c)) {
+            if system.dofs.equation(dof).is_some() {
+                loads.push(ResidualLoad {
+                    vector: unit_load(vec![(dof, 1.0)]),
+                    depth: node_depth,
+                });
             }
         }
     }

@@ -147,7 +147,7 @@ impl Rail {
     /// just outside the mesh; the distance moved is returned).
     pub fn attach(
         &self,
-        model: &mut Model,
+        model: &Model,
         section_point: [f64; 2],
         x_m: f64,
     ) -> Result<(AttachmentPoint, [f64; 3], f64), ModelError> {
