@@ -10,10 +10,14 @@
 //! scaled, and the equilibrium's as μ and α move) and compares each with a rebuild of the model
 //! at that point (a new [`PreparedAnalysis`]): the times, and the largest differences in ξ and f.
 //!
+//! With `--contact-angles` it changes the contact angles on the prepared basis (one wheel, then
+//! both, as far as the contacts stay on their prepared mesh nodes) and compares each with the
+//! dense solve on the same basis (the algebra) and with a rebuild (the bases).
+//!
 //! `cargo run --release --example bench_reanalysis [-- --quick | --short] [--repeat N]
-//! [--normal-forces]` (`--quick`: the small test model and four states; `--short`: the default
-//! model and six states; `--repeat N`: also analyse one state N times and print the median and
-//! fastest).
+//! [--normal-forces] [--contact-angles]` (`--quick`: the small test model and four states;
+//! `--short`: the default model and six states; `--repeat N`: also analyse one state N times
+//! and print the median and fastest).
 
 use std::time::Instant;
 
@@ -145,11 +149,11 @@ fn main() {
             updated.solve.complex_solver,
         );
     }
-    if let Some(repeats) = std::env::args()
+    let repeats = std::env::args()
         .skip_while(|a| a != "--repeat")
         .nth(1)
-        .and_then(|n| n.parse::<usize>().ok())
-    {
+        .and_then(|n| n.parse::<usize>().ok());
+    if let Some(repeats) = repeats {
         let (mu, state) = states[states.len() / 2];
         let mut samples: Vec<f64> = (0..repeats)
             .map(|_| {
@@ -168,6 +172,9 @@ fn main() {
     }
     if std::env::args().any(|a| a == "--normal-forces") {
         normal_force_states(&config, &op, &fast);
+    }
+    if std::env::args().any(|a| a == "--contact-angles") {
+        contact_angle_states(&config, &op, &fast, repeats.unwrap_or(1).max(1));
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -234,4 +241,80 @@ fn normal_force_states(config: &StabilityConfig, op: &OperatingPoint, fast: &Pre
         "worst against the rebuilds (modes with ξ < 0.05): |Δξ| {:.1e}, |Δf|/f {:.1e}",
         worst.0, worst.1
     );
+}
+
+/// Contact-angle changes on the prepared basis against the dense solve on that basis and
+/// against rebuilds; the update time is the median of `repeats` runs.
+fn contact_angle_states(
+    config: &StabilityConfig,
+    op: &OperatingPoint,
+    fast: &PreparedAnalysis,
+    repeats: usize,
+) {
+    let dense = PreparedAnalysis::new(config, op, &mut |_| {})
+        .expect("prepared analysis")
+        .with_complex_method(ComplexModeMethod::Dense);
+    let changes = [
+        (-1.0, 0.0),
+        (0.5, 0.0),
+        (3.0, 0.0),
+        (0.0, -0.5),
+        (0.0, 0.2),
+        (0.0, 0.5),
+        (0.5, -0.2),
+    ];
+    println!(
+        "\nContact-angle changes on the prepared basis (μ {}):",
+        config.mu
+    );
+    println!("| δ high, low (°) | solver | update (ms) | rebuild (s) | ξ_min update | ξ_min rebuild | max Δξ vs dense, same basis | max Δξ vs rebuild (ξ < 0.05) | max Δf/f vs rebuild |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (high, low) in changes {
+        let mut state = *op;
+        state.high.contact_angle_deg += high;
+        state.low.contact_angle_deg += low;
+        let angles = format!(
+            "{:.2}, {:.2}",
+            state.high.contact_angle_deg, state.low.contact_angle_deg
+        );
+        if !fast.reusable_for(config, &state) {
+            println!("| {angles} | a contact leaves its prepared nodes: rebuild | | | | | | | |");
+            continue;
+        }
+        let mut samples = Vec::with_capacity(repeats);
+        let mut updated = None;
+        for _ in 0..repeats {
+            let t = Instant::now();
+            updated = Some(
+                fast.analyse_with(config.mu, &state, ShareScope::UnstableAndLeastDamped)
+                    .expect("update"),
+            );
+            samples.push(1e3 * t.elapsed().as_secs_f64());
+        }
+        samples.sort_by(f64::total_cmp);
+        let updated = updated.expect("at least one run");
+        let same_basis = dense
+            .analyse_with(config.mu, &state, ShareScope::UnstableAndLeastDamped)
+            .expect("dense");
+        let t = Instant::now();
+        let rebuilt = PreparedAnalysis::new(config, &state, &mut |_| {})
+            .and_then(|p| p.analyse_with(config.mu, &state, ShareScope::UnstableAndLeastDamped))
+            .expect("rebuild");
+        let rebuild_s = t.elapsed().as_secs_f64();
+        let (algebra, _) = lightly_damped_differences(&updated, &same_basis);
+        let (dxi, df) = lightly_damped_differences(&updated, &rebuilt);
+        let solver = updated
+            .solve
+            .complex_solver
+            .split(" (")
+            .next()
+            .unwrap_or_default()
+            .to_string();
+        println!(
+            "| {angles} | {solver} | {:.1} | {rebuild_s:.1} | {:.7} | {:.7} | {algebra:.1e} | {dxi:.1e} | {df:.1e} |",
+            samples[repeats / 2],
+            updated.min_damping_ratio,
+            rebuilt.min_damping_ratio,
+        );
+    }
 }

@@ -521,7 +521,7 @@ fn bad_inputs_are_rejected_with_a_reason_and_the_instance_recovers_after_reset()
 }
 
 #[test]
-fn three_steps_match_the_library_and_reuse_the_prepared_modes() {
+fn steps_match_the_library_and_reuse_the_prepared_modes() {
     let _serial = serial();
     let fmu = Fmu::small("steps");
     // An output read during initialisation is computed on demand; fmi2ExitInitializationMode
@@ -656,13 +656,31 @@ fn three_steps_match_the_library_and_reuse_the_prepared_modes() {
         .unwrap();
     fmu.outputs()
         .assert_matches(&Outputs::of(&direct), "step 3");
+
+    // Step 4: a contact angle that keeps the contact on its mesh nodes → the prepared model is
+    // re-used (the moved contact replaces its spring in the low-rank update).
+    let mark = fmu.log().len();
+    assert_eq!(fmu.set_real("contactAngleHigh", 37.52), fmi2Status::Ok);
+    assert!(solved(unsafe { fmi2DoStep(fmu.c, 1.0, 1.0, 0) }));
+    assert!(fmu
+        .events_since(mark)
+        .iter()
+        .any(|e| e.contains("re-using")));
+    let mut op4 = op3;
+    op4.high.contact_angle_deg = 37.52;
+    let moved = PreparedAnalysis::new(&config, &op3, &mut |_| {})
+        .unwrap()
+        .analyse(0.35, &op4)
+        .unwrap();
+    assert!(moved.solve.complex_solver.starts_with("low_rank_update"));
+    fmu.outputs().assert_matches(&Outputs::of(&moved), "step 4");
     let mut t = 0.0;
     assert_eq!(
         unsafe { fmi2GetRealStatus(fmu.c, 2, &mut t) },
         fmi2Status::Ok
     );
-    assert_eq!(t, 1.0);
-    assert_eq!(unsafe { fmi2DoStep(fmu.c, 1.0, 0.0, 0) }, fmi2Status::Error);
+    assert_eq!(t, 2.0);
+    assert_eq!(unsafe { fmi2DoStep(fmu.c, 2.0, 0.0, 0) }, fmi2Status::Error);
     assert!(fmu
         .last_error()
         .contains("communicationStepSize must be > 0"));

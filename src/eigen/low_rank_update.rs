@@ -492,13 +492,13 @@ mod tests {
         assert!(updated.power_sum_errors.iter().all(|e| *e < 1e-12));
     }
 
-    /// A damped spring chain with two identical oscillators that nothing couples to (an exactly
-    /// repeated pair, deflated), and a friction-like rank-two term K += μ (h₁g₁ᵀ + h₂g₂ᵀ)
-    /// strong enough to make modes coalesce (a flutter pair with Re λ > 0).
-    #[test]
-    fn friction_update_of_a_companion_with_a_repeated_decoupled_pair() {
-        let chain = 10;
-        let n = chain + 2;
+    /// K and C (n × n) of a spring chain on the first `chain` coordinates, with dashpots
+    /// `damping(i)` to ground; the other coordinates are left free.
+    fn damped_chain(
+        chain: usize,
+        n: usize,
+        damping: impl Fn(usize) -> f64,
+    ) -> (Mat<f64>, Mat<f64>) {
         let mut k = Mat::<f64>::zeros(n, n);
         let mut c = Mat::<f64>::zeros(n, n);
         for i in 0..chain {
@@ -507,8 +507,19 @@ mod tests {
                 k[(i, i + 1)] -= 0.9e6;
                 k[(i + 1, i)] -= 0.9e6;
             }
-            c[(i, i)] = 20.0 * (i % 3) as f64;
+            c[(i, i)] = damping(i);
         }
+        (k, c)
+    }
+
+    /// A damped spring chain with two identical oscillators that nothing couples to (an exactly
+    /// repeated pair, deflated), and a friction-like rank-two term K += μ (h₁g₁ᵀ + h₂g₂ᵀ)
+    /// strong enough to make modes coalesce (a flutter pair with Re λ > 0).
+    #[test]
+    fn friction_update_of_a_companion_with_a_repeated_decoupled_pair() {
+        let chain = 10;
+        let n = chain + 2;
+        let (mut k, c) = damped_chain(chain, n, |i| 20.0 * (i % 3) as f64);
         for i in chain..n {
             k[(i, i)] = 3.0e6;
         }
@@ -534,5 +545,93 @@ mod tests {
             updated.values.iter().any(|v| v.re > 1e-6 * v.norm()),
             "the friction coupling is strong enough to destabilise a pair"
         );
+    }
+
+    /// Two free masses (K = C = 0: Jordan blocks of the companion) beside a damped chain, and a
+    /// stiffness term a gᵀ (a spring and friction) that reaches them: the update with the rigid
+    /// modes as a double pole at zero gives the dense eigenvalues of the whole matrix, two of
+    /// the four rigid ones moved, two still at zero.
+    #[test]
+    fn update_reaching_free_rigid_modes_matches_the_dense_solve() {
+        let (chain, rigid) = (8, 2);
+        let n = chain + rigid;
+        let (k, c) = damped_chain(chain, n, |i| 30.0 + 5.0 * i as f64);
+        let m = Mat::<f64>::identity(n, n);
+        let companion = Companion::new(m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+        // The spring joins chain mass 3 to the first free mass along g; friction pushes the
+        // chain and the second free mass along h.
+        let mut g = vec![0.0; n];
+        g[3] = 1.0;
+        g[chain] = -0.7;
+        let mut h = vec![0.0; n];
+        h[5] = 1.0;
+        h[chain + 1] = 0.4;
+        let a: Vec<f64> = (0..n).map(|i| 1.5e6 * g[i] + 0.8e6 * h[i]).collect();
+        let column = companion.stiffness_column(&a);
+        let active: Vec<usize> = (0..chain).chain(n..n + chain).collect();
+        let a0 = Mat::<f64>::from_fn(2 * chain, 2 * chain, |i, j| {
+            companion.matrix[(active[i], active[j])]
+        });
+        let u = Mat::<f64>::from_fn(2 * chain, 1, |i, _| column[active[i]]);
+        let w = Mat::<f64>::from_fn(2 * chain, 1, |i, _| if i < chain { g[i] } else { 0.0 });
+        let w_rigid = Mat::<f64>::from_fn(rigid, 1, |t, _| g[chain + t]);
+        let u_rigid = Mat::<f64>::from_fn(rigid, 1, |t, _| column[n + chain + t]);
+        let diagonalised = Diagonalised::new(a0.as_ref()).unwrap();
+        let w_tilde = diagonalised.project_right(w.as_ref());
+        let coupling = RigidCoupling {
+            omega_s: companion.omega_s,
+            w_displacement: w_rigid.as_ref(),
+            u_velocity: u_rigid.as_ref(),
+        };
+        let updated = diagonalised
+            .update(
+                u.as_ref(),
+                w.as_ref(),
+                w_tilde.as_ref(),
+                Some(coupling),
+                0..2 * chain,
+                |_| Selection::default(),
+            )
+            .unwrap();
+        assert_eq!(
+            updated.rigid_values.len(),
+            2,
+            "one column reaches them: ρ = 1"
+        );
+        let mut all = updated.values.clone();
+        all.extend(&updated.rigid_values);
+        all.extend([c64::new(0.0, 0.0); 2]);
+        let mut full = companion.matrix.clone();
+        for i in 0..2 * n {
+            for j in 0..n {
+                full[(i, j)] += column[i] * g[j];
+            }
+        }
+        // The dense solve finds a defective zero only to about √ε of the scale: compare the
+        // zeros by count, the others to 1e−10.
+        let dense = dense_values(full.as_ref());
+        let radius = dense.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        let split = |values: &[c64]| -> (usize, Vec<c64>) {
+            let zeros = values.iter().filter(|v| v.norm() < 1e-6 * radius).count();
+            let rest = values
+                .iter()
+                .copied()
+                .filter(|v| v.norm() >= 1e-6 * radius)
+                .collect();
+            (zeros, rest)
+        };
+        let ((ours_zero, ours), (dense_zero, dense_rest)) = (split(&all), split(&dense));
+        assert_eq!(ours_zero, 2);
+        assert_eq!(dense_zero, 2);
+        let distance = spectrum_distance(&ours, &dense_rest);
+        assert!(
+            distance < 1e-10,
+            "eigenvalues differ from the dense solve by {distance:.2e}"
+        );
+        assert!(updated
+            .rigid_values
+            .iter()
+            .all(|v| v.norm() > 1e-3 * radius));
+        assert!(updated.power_sum_errors.iter().all(|e| *e < 1e-10));
     }
 }
