@@ -302,7 +302,7 @@ pub fn documentation_html() -> String {
 const RULES: [&str; 6] = [
     "configFile (a StabilityConfig TOML, empty for the paper defaults) is read when the analysis first needs it, at fmi2ExitInitializationMode; every parameter set through fmi2Set* then overrides the file's value, parameters never set keep it. After initialisation the parameters read back the effective values.",
     "Only mu is tunable; the other parameters shape the finite-element model and are fixed after fmi2ExitInitializationMode.",
-    "The model and its real modes are cached: changes of mu, traction angles, creep signs, saturations, normal forces or speed re-use them (a low-rank update, milliseconds); a change of a contact angle rebuilds (seconds to minutes); unchanged inputs re-use the outputs.",
+    "The model and its real modes are cached: changes of mu, traction angles, creep signs, saturations, normal forces, speed, or of a contact angle that keeps the contact on the mesh nodes it was prepared on re-use them (a low-rank update, milliseconds); a contact angle that moves a contact onto other nodes rebuilds (seconds to minutes); unchanged inputs re-use the outputs.",
     "Bad values (NaN, N <= 0, contact angle outside 0-75 deg, traction angle outside 0-90 deg, a sign other than +1/-1, saturation outside (0, 1]) are rejected with fmi2Error and a logged reason; the instance is usable again after fmi2Reset.",
     "The mode[k] outputs hold the unstable modes in order of increasing frequency; unused slots are 0.",
     "FMU state, directional derivatives, input interpolation and asynchronous steps are not supported (their functions log and return fmi2Error).",

@@ -191,9 +191,10 @@ struct FrictionFreeSpectrum {
 /// A moved contact's normal displacement below this times max|g'| on an elastic passive mode
 /// counts as zero. Such modes are passive by symmetry (wheel modes with a node line through
 /// the contacts), and their computed shapes carry rounding of about 1e−10 of max|g| there, at
-/// the prepared point as at a moved one (measured 3e−10 at the defaults); neglecting the
-/// entry leaves the block-triangular form broken by that much, which moves an eigenvalue only
-/// at second order (times the friction coupling over the gap to the passive mode).
+/// the prepared point as at a moved one (measured 3e−10 at the defaults). Neglecting the entry
+/// ε leaves the block-triangular form broken by ε, which moves an eigenvalue by about ε times
+/// the coupling into the passive mode over its distance from the passive mode's eigenvalue
+/// (measured: within 1.2e−12 of the dense solve in ξ at the defaults).
 const MOVED_PASSIVE_TOLERANCE: f64 = 1e-8;
 
 /// Every contact's rank-one stiffness terms, each with the index of its contact.
