@@ -1,12 +1,7 @@
 //! The stability analysis of one operating point: real modes to f_extract, complex modes by
 //! projection (Abaqus-style), every mode in [f_min, f_max] reported with f, ξ and its energy
-//! shares, and the verdict (unstable count, least ξ, corrugation wavelength v/f).
-//!
-//! Energy share of component c in a complex mode φ: the kinetic-energy distribution
-//! e_c = Re(φ_cᴴ (Mφ)_c) / Re(φᴴ M φ) over the equations of c's nodes. M couples no two of
-//! wheelset, rails and sleepers (consistent masses stay inside their elements), so those
-//! shares are exact; the split of the wheelset into wheels and axle attributes the wheel-seat
-//! nodes (shared by both) to the wheels.
+//! shares ([`super::shares`]), and the verdict (unstable count, least ξ, corrugation
+//! wavelength v/f).
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -14,7 +9,7 @@ use std::time::Instant;
 use faer::{c64, Mat};
 use serde::Serialize;
 
-use super::complex_solve::{BandMode, ComplexSolver, ContactTerm, ReducedSystem};
+use super::complex_solve::{ComplexSolver, ContactTerm, ReducedSystem};
 use super::config::{ComplexModeMethod, RealModeMethod, StabilityConfig};
 use super::contact::WheelContact;
 use super::model::{
@@ -22,6 +17,7 @@ use super::model::{
     StabilityModel,
 };
 use super::operating_point::{OperatingPoint, WheelInput};
+use super::shares::{component_energies, component_mass_matrices, mode_report, share_groups};
 use super::synthesis::{
     contact_loads, synthesized_modes, SynthesisSummary, NODE_RESIDUAL_MODE_DEPTH,
     RESIDUAL_MODE_DEPTH,
@@ -32,7 +28,6 @@ use crate::eigen::sparse_ops::matmat;
 use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
-use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
 
 /// Energy shares of the four components (they sum to 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -162,13 +157,14 @@ pub fn analyse(
     PreparedAnalysis::new(config, op, progress)?.analyse(config.mu, op)
 }
 
-/// The part of an analysis that depends only on the contact geometry: the model, its real
-/// modes with the contacts' residual modes (the basis Φ), and the projected M, C and
-/// symmetric K. The friction state (μ, α, creep signs, saturation) and the normal forces
-/// enter only through the rank-one contact terms Σ_j (c_j h_j + Δk_j g_j) g_jᵀ: the friction
-/// K_f = Σ_j c_j h_j g_jᵀ and the change of the Hertz springs Δk_j g_j g_jᵀ, projected on Φ for
-/// each new state and solved as a low-rank update of the friction-free companion. The residual
-/// modes make the projected spring change exact at zero frequency (docs/numerics.md).
+/// The part of an analysis that depends only on the configuration and the mesh nodes the
+/// contacts sit on: the model, its real modes with the contacts' residual modes (the basis Φ),
+/// and the projected M, C and symmetric K. The friction state (μ, α, creep signs, saturation),
+/// the normal forces and the contact angles enter only through rank-one contact terms: the
+/// friction K_f = Σ_j c_j h_j g_jᵀ, the change of the Hertz springs Δk_j g_j g_jᵀ, and for a
+/// contact moved within its nodes its spring −k₀ g gᵀ + k g′ g′ᵀ at the new point, projected on
+/// Φ for each new state and solved as a low-rank update of the friction-free companion. The
+/// residual modes make these exact at zero frequency (docs/numerics.md).
 #[derive(Debug)]
 pub struct PreparedAnalysis {
     config: StabilityConfig,
@@ -599,66 +595,6 @@ fn project_functional(system: &SystemMatrices, phi: &Mat<f64>, v: &DofCombinatio
     out
 }
 
-/// The component name of every equation.
-fn share_groups(built: &StabilityModel, system: &SystemMatrices) -> Vec<usize> {
-    let names = built.model.group_names();
-    let node_groups = built.model.node_groups();
-    let component = |g: usize| -> usize {
-        match names[g].as_str() {
-            HIGH_WHEEL_GROUP => 0,
-            LOW_WHEEL_GROUP => 1,
-            AXLE_GROUP => 2,
-            "high rail" => 3,
-            "low rail" => 4,
-            _ => 5,
-        }
-    };
-    system
-        .dofs
-        .dof_of_equation()
-        .iter()
-        .map(|&d| component(node_groups[system.dofs.node_and_component(d).0]))
-        .collect()
-}
-
-const COMPONENTS: [&str; 6] = [
-    "high wheel",
-    "low wheel",
-    "axle",
-    "high rail",
-    "low rail",
-    "sleepers",
-];
-
-/// B_g = Φ_gᵀ (MΦ)_g for every component g of `groups`.
-fn component_mass_matrices(phi: &Mat<f64>, mass_phi: &Mat<f64>, groups: &[usize]) -> Vec<Mat<f64>> {
-    (0..COMPONENTS.len())
-        .map(|g| {
-            let rows: Vec<usize> = (0..groups.len()).filter(|&i| groups[i] == g).collect();
-            let pick = |a: &Mat<f64>| Mat::from_fn(rows.len(), a.ncols(), |r, k| a[(rows[r], k)]);
-            pick(phi).transpose() * pick(mass_phi)
-        })
-        .collect()
-}
-
-/// Kinetic energy Re(qᴴ B_g q) = q_reᵀ B_g q_re + q_imᵀ B_g q_im of every component in every
-/// mode of modal coordinates q (B_g real), by matrix products over all modes at once.
-fn component_energies(component_mass: &[Mat<f64>], modes: &[&[c64]]) -> Vec<[f64; 6]> {
-    let size = component_mass.first().map_or(0, |b| b.nrows());
-    let q_re = Mat::from_fn(size, modes.len(), |i, k| modes[k][i].re);
-    let q_im = Mat::from_fn(size, modes.len(), |i, k| modes[k][i].im);
-    let mut energies = vec![[0.0; 6]; modes.len()];
-    for (g, b) in component_mass.iter().enumerate() {
-        let (b_re, b_im) = (b * &q_re, b * &q_im);
-        for (k, energy) in energies.iter_mut().enumerate() {
-            energy[g] = (0..size)
-                .map(|i| q_re[(i, k)] * b_re[(i, k)] + q_im[(i, k)] * b_im[(i, k)])
-                .sum();
-        }
-    }
-    energies
-}
-
 /// The physical shape Φ q, scaled so its largest component is 1.
 fn physical_shape(phi: &Mat<f64>, q: &[c64]) -> Vec<c64> {
     let (re, im) = (
@@ -670,40 +606,4 @@ fn physical_shape(phi: &Mat<f64>, q: &[c64]) -> Vec<c64> {
             .map(|i| c64::new(re[(i, 0)], im[(i, 0)]))
             .collect(),
     )
-}
-
-fn mode_report(
-    mode: &BandMode,
-    energy: Option<[f64; 6]>,
-    speed_mps: f64,
-    threshold: f64,
-) -> ModeReport {
-    let share = energy.map(|energy| {
-        let total: f64 = energy.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-        energy.map(|e| e / total)
-    });
-    ModeReport {
-        frequency_hz: mode.frequency_hz,
-        damping_ratio: mode.damping_ratio,
-        unstable: mode.damping_ratio < threshold,
-        shares: share.map(|share| Shares {
-            wheelset: share[0] + share[1] + share[2],
-            high_rail: share[3],
-            low_rail: share[4],
-            sleepers: share[5],
-        }),
-        component_shares: share.map_or_else(BTreeMap::new, |share| {
-            COMPONENTS
-                .iter()
-                .zip(share)
-                .map(|(c, s)| (c.to_string(), s))
-                .collect()
-        }),
-        wavelength_m: if mode.frequency_hz > 0.0 {
-            speed_mps / mode.frequency_hz
-        } else {
-            0.0
-        },
-        eigenvalue: [mode.eigenvalue.re, mode.eigenvalue.im],
-    }
 }

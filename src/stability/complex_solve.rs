@@ -284,9 +284,9 @@ impl ComplexSolver {
         let mut k_total = system.stiffness.clone();
         for (j, term) in stiffness_terms(terms, system) {
             let b = term.b.unwrap_or(&system.normals[j]);
-            for (i, ai) in term.a.iter().enumerate() {
-                for (j, bj) in b.iter().enumerate() {
-                    k_total[(i, j)] += ai * bj;
+            for (row, ai) in term.a.iter().enumerate() {
+                for (col, bj) in b.iter().enumerate() {
+                    k_total[(row, col)] += ai * bj;
                 }
             }
         }

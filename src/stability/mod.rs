@@ -2,8 +2,8 @@
 //! operating point, its real modes, the projected complex modes, and the report.
 //!
 //! Pipeline: [`config`] + [`operating_point`] → [`contact`] (position, Hertz stiffness,
-//! creep direction) → [`model`] (track, wheelset, contacts) → [`analysis`] (modes, energy
-//! shares, verdict).
+//! creep direction) → [`model`] (track, wheelset, contacts) → [`analysis`] (real modes and
+//! residual modes, [`complex_solve`], verdict; energy shares in [`shares`]).
 
 pub mod analysis;
 pub mod complex_solve;
@@ -13,6 +13,7 @@ pub mod curving_point;
 pub mod model;
 pub mod operating_point;
 pub mod plot;
+pub mod shares;
 pub mod synthesis;
 pub mod vtk;
 
