@@ -174,7 +174,7 @@ fn main() {
         normal_force_states(&config, &op, &fast);
     }
     if std::env::args().any(|a| a == "--contact-angles") {
-        contact_angle_states(&config, &op, &fast, repeats.unwrap_or(1).max(1));
+        contact_angle_states(&config, &op, &fast, &dense, repeats.unwrap_or(1).max(1));
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -243,17 +243,15 @@ fn normal_force_states(config: &StabilityConfig, op: &OperatingPoint, fast: &Pre
     );
 }
 
-/// Contact-angle changes on the prepared basis against the dense solve on that basis and
-/// against rebuilds; the update time is the median of `repeats` runs.
+/// Contact-angle changes on the prepared basis (`fast`) against the dense solve on that basis
+/// (`dense`) and against rebuilds; the update time is the median of `repeats` runs.
 fn contact_angle_states(
     config: &StabilityConfig,
     op: &OperatingPoint,
     fast: &PreparedAnalysis,
+    dense: &PreparedAnalysis,
     repeats: usize,
 ) {
-    let dense = PreparedAnalysis::new(config, op, &mut |_| {})
-        .expect("prepared analysis")
-        .with_complex_method(ComplexModeMethod::Dense);
     let changes = [
         (-1.0, 0.0),
         (0.5, 0.0),

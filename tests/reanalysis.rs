@@ -274,14 +274,15 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
         op.low.contact_angle_deg += low;
         cases.push(op);
     }
-    let dense = PreparedAnalysis::new(&config, &base, &mut |_| {})
-        .expect("prepared analysis")
-        .with_complex_method(ComplexModeMethod::Dense);
-    for op in &cases {
-        let what = format!(
+    let what = |op: &OperatingPoint| {
+        format!(
             "δ {}°/{}°",
             op.high.contact_angle_deg, op.low.contact_angle_deg
-        );
+        )
+    };
+    let mut fast_reports = Vec::new();
+    for op in &cases {
+        let what = what(op);
         assert!(prepared.reusable_for(&config, op), "{what}");
         let fast = prepared
             .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
@@ -292,10 +293,6 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
             fast.solve.complex_solver
         );
         assert!(fast.solve.complex_residual < 1e-8, "{what}");
-        let same_basis = dense
-            .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
-            .expect("dense re-analysis");
-        assert_same_modes(&fast, &same_basis, &what);
         let rebuilt = PreparedAnalysis::new(&config, op, &mut |_| {})
             .and_then(|p| p.analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped))
             .expect("rebuild");
@@ -304,6 +301,7 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
         }
         assert_eq!(fast.contact_point_gaps_m, rebuilt.contact_point_gaps_m);
         assert_matches_rebuild(&fast, &rebuilt, &what);
+        fast_reports.push(fast);
     }
     // A contact angle that moves the low wheel's contact onto the next tread element needs a
     // new model.
@@ -314,4 +312,12 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
         .analyse(config.mu, &moved)
         .expect_err("contact moved off its nodes");
     assert!(error.contains("mesh nodes"), "{error}");
+    // The same basis solved densely.
+    let dense = prepared.with_complex_method(ComplexModeMethod::Dense);
+    for (op, fast) in cases.iter().zip(&fast_reports) {
+        let same_basis = dense
+            .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
+            .expect("dense re-analysis");
+        assert_same_modes(fast, &same_basis, &what(op));
+    }
 }

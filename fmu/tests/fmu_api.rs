@@ -650,10 +650,8 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
     op3.low.contact_angle_deg = 3.0;
     let mut config = reference().0.clone();
     config.mu = 0.35;
-    let direct = PreparedAnalysis::new(&config, &op3, &mut |_| {})
-        .unwrap()
-        .analyse(0.35, &op3)
-        .unwrap();
+    let prepared3 = PreparedAnalysis::new(&config, &op3, &mut |_| {}).unwrap();
+    let direct = prepared3.analyse(0.35, &op3).unwrap();
     fmu.outputs()
         .assert_matches(&Outputs::of(&direct), "step 3");
 
@@ -668,10 +666,7 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
         .any(|e| e.contains("re-using")));
     let mut op4 = op3;
     op4.high.contact_angle_deg = 37.52;
-    let moved = PreparedAnalysis::new(&config, &op3, &mut |_| {})
-        .unwrap()
-        .analyse(0.35, &op4)
-        .unwrap();
+    let moved = prepared3.analyse(0.35, &op4).unwrap();
     assert!(moved.solve.complex_solver.starts_with("low_rank_update"));
     fmu.outputs().assert_matches(&Outputs::of(&moved), "step 4");
     let mut t = 0.0;

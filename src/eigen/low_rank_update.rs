@@ -308,13 +308,16 @@ impl Diagonalised {
             })
             .collect();
         let worst = checked.iter().map(|c| c.2).fold(0.0, f64::max);
+        let mut checked: std::collections::HashMap<usize, Eigenvector> = checked
+            .into_iter()
+            .map(|(i, vector, _)| (i, vector))
+            .collect();
         let mut y = Mat::<c64>::zeros(n, vector_indices.len());
         let mut couplings = Mat::<c64>::zeros(r, vector_indices.len());
         for (c, &i) in vector_indices.iter().enumerate() {
-            let vector = match checked.iter().find(|(k, _, _)| *k == i) {
-                Some((_, vector, _)) => vector.clone(),
-                None => secular.eigenvector(i, values[i], inverses[i].as_deref()),
-            };
+            let vector = checked
+                .remove(&i)
+                .unwrap_or_else(|| secular.eigenvector(i, values[i], inverses[i].as_deref()));
             for (k, v) in vector.y.into_iter().enumerate() {
                 y[(k, c)] = v;
             }

@@ -309,13 +309,7 @@ impl<'a> Secular<'a> {
         let yt = small_vecmat(&ui, &a_inv, r);
         let q = self.poles[i] - lambda + dot(&ui, &x);
         let dq = c64::new(-1.0, 0.0) - dot(&yt, &small_matvec(&da, &x, r));
-        let trace: c64 = (0..r)
-            .map(|a_| {
-                (0..r)
-                    .map(|b| a_inv[a_ * r + b] * da[b * r + a_])
-                    .sum::<c64>()
-            })
-            .sum();
+        let trace = trace_of_product(&a_inv, &da, r);
         if q == c64::new(0.0, 0.0) {
             return Some(Step {
                 size: c64::new(0.0, 0.0),
@@ -341,13 +335,7 @@ impl<'a> Secular<'a> {
         let r = self.rank;
         let (a, da, pair) = self.secular_matrix(usize::MAX, lambda, Some(roots));
         let a_inv = small_inverse(&a, r)?;
-        let trace: c64 = (0..r)
-            .map(|x| {
-                (0..r)
-                    .map(|y| a_inv[x * r + y] * da[y * r + x])
-                    .sum::<c64>()
-            })
-            .sum();
+        let trace = trace_of_product(&a_inv, &da, r);
         let size = (trace + pair + self.rigid_pair_terms(lambda, free, Some(own))).inv();
         size.is_finite().then_some(Step {
             size,
@@ -576,11 +564,22 @@ impl<'a> Secular<'a> {
                 ((self.poles[k] - lambda) * y[k] + uw).norm_sqr()
             })
             .sum();
-        let norm: f64 = y.iter().map(|v| v.norm_sqr()).sum();
-        (residual / norm.max(f64::MIN_POSITIVE)).sqrt()
-            + self.rigid.as_ref().map_or(0.0, |r| r.u_velocity_norm) * mismatch.sqrt()
-                / norm.max(f64::MIN_POSITIVE).sqrt()
+        let norm = y
+            .iter()
+            .map(|v| v.norm_sqr())
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE)
+            .sqrt();
+        let rigid_rows = self.rigid.as_ref().map_or(0.0, |r| r.u_velocity_norm) * mismatch.sqrt();
+        (residual.sqrt() + rigid_rows) / norm
     }
+}
+
+/// tr(A B) for row-major r × r A and B.
+fn trace_of_product(a: &[c64], b: &[c64], r: usize) -> c64 {
+    (0..r)
+        .map(|x| (0..r).map(|y| a[x * r + y] * b[y * r + x]).sum::<c64>())
+        .sum()
 }
 
 fn dot(a: &[c64], b: &[c64]) -> c64 {

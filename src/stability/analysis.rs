@@ -79,7 +79,8 @@ pub struct SolveSummary {
     /// Real modes kept (all below f_extract).
     pub real_modes: usize,
     /// Residual modes beside them: the static flexibility of the truncated modes at the
-    /// contacts (unit loads in x, y, z at the wheel and rail contact points).
+    /// contacts (unit loads in x, y, z at the wheel and rail contact points, and at every DOF
+    /// of the nodes the contacts are tied to).
     pub residual_modes: usize,
     /// Modes the Sturm count found in the interval.
     pub sturm_count: usize,
@@ -170,7 +171,9 @@ pub struct PreparedAnalysis {
     config: StabilityConfig,
     built: StabilityModel,
     system: SystemMatrices,
-    real: RealModes,
+    /// What the reports say of the real-mode solve (its shapes are the first columns of
+    /// `basis`).
+    real: RealModeStats,
     /// Φ = [real modes, residual modes of the contact loads].
     basis: Mat<f64>,
     /// Residual modes in `basis` (its last columns).
@@ -184,6 +187,26 @@ pub struct PreparedAnalysis {
     real_mode_warnings: Vec<String>,
     /// The friction-free companion, diagonalised for the low-rank friction updates.
     complex: ComplexSolver,
+}
+
+/// The real-mode solve's figures for [`SolveSummary`].
+#[derive(Debug, Clone, Copy)]
+struct RealModeStats {
+    modes: usize,
+    sturm_count: usize,
+    worst_residual: f64,
+    shifts: usize,
+}
+
+impl RealModeStats {
+    fn of(real: &RealModes) -> RealModeStats {
+        RealModeStats {
+            modes: real.len(),
+            sturm_count: real.sturm.expected,
+            worst_residual: real.residuals.iter().copied().fold(0.0, f64::max),
+            shifts: real.shifts.len(),
+        }
+    }
 }
 
 impl PreparedAnalysis {
@@ -243,6 +266,9 @@ impl PreparedAnalysis {
                 residual.shapes[(i, k - modes)]
             }
         });
+        // The shapes live on in `basis` only.
+        let real_stats = RealModeStats::of(&real);
+        drop((real, residual));
         let phi = &basis;
         let mass_phi = matmat(&system.mass, phi);
         let normals = (0..2)
@@ -280,7 +306,7 @@ impl PreparedAnalysis {
             config: config.clone(),
             built,
             system,
-            real,
+            real: real_stats,
             basis,
             residual_modes,
             component_mass,
@@ -500,11 +526,11 @@ impl PreparedAnalysis {
             hexahedra: self.built.model.hexahedra.len(),
             beams: self.built.model.beams.len(),
             dof: self.system.size(),
-            real_modes: self.real.len(),
+            real_modes: self.real.modes,
             residual_modes: self.residual_modes,
-            sturm_count: self.real.sturm.expected,
-            worst_residual: self.real.residuals.iter().copied().fold(0.0, f64::max),
-            shifts: self.real.shifts.len(),
+            sturm_count: self.real.sturm_count,
+            worst_residual: self.real.worst_residual,
+            shifts: self.real.shifts,
             complex_residual: complex.worst_residual,
             complex_solver: complex.solver.clone(),
             real_mode_method: self.config.solver.real_modes,
