@@ -15,6 +15,7 @@ pub mod operating_point;
 pub mod plot;
 pub mod shares;
 pub mod synthesis;
+pub mod track_substructures;
 pub mod vtk;
 
 pub use analysis::{analyse, ModeReport, PreparedAnalysis, ShareScope, Shares, StabilityReport};

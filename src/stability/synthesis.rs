@@ -183,7 +183,7 @@ pub fn synthesized_modes(
 }
 
 /// Whether each equation belongs to the wheelset (its three groups) or the track.
-fn wheelset_equations(built: &StabilityModel, system: &SystemMatrices) -> Vec<bool> {
+pub fn wheelset_equations(built: &StabilityModel, system: &SystemMatrices) -> Vec<bool> {
     let names = built.model.group_names();
     let node_groups = built.model.node_groups();
     system

@@ -1,0 +1,777 @@
+//! Craig–Bampton substructuring: a component cut into substructures that touch only through
+//! interface equations, each reduced to its fixed-interface modes and the static constraint
+//! modes of its interface (Craig & Bampton 1968, *AIAA J.* 6; Craig & Kurdila, *Fundamentals
+//! of Structural Dynamics*, 2nd ed., §18.3).
+//!
+//! With the interior equations I_s of substructure s and the interface equations B, the
+//! physical vector restricted to I_s is x_I = Φ_s η_s + Ψ_s u_B, where Φ_s are the modes of
+//! (K_II, M_II) up to a cutoff (the interface held fixed) and Ψ_s = −K_II⁻¹ K_IB the static
+//! response of the interior to unit interface displacements. On the coordinates
+//! q = [η_1, …, η_S, u_B]:
+//!
+//! - K_r = diag(Λ_1, …, Λ_S) ⊕ (K_BB + Σ_s K_BI Ψ_s) — the η–u_B blocks vanish because
+//!   Φ_sᵀ(K_IB + K_II Ψ_s) = 0;
+//! - M_r: identity on each η_s (M-orthonormal modes), Φ_sᵀ(M_IB + M_II Ψ_s) between η_s and
+//!   u_B, and M_BB + Σ_s (Ψ_sᵀ M_IB + M_BI Ψ_s + Ψ_sᵀ M_II Ψ_s) on u_B.
+//!
+//! The interface is kept whole, so the reduction is statically exact; its dynamic error comes
+//! from the truncated interior modes and falls with their cutoff. By Rayleigh–Ritz every
+//! reduced eigenvalue lies at or above the true one of the same index, so the reduced count
+//! below a frequency never exceeds the Sturm count of the full component there; the two must
+//! agree in the band that is used (checked by the caller with one factorisation of the full
+//! component).
+//!
+//! The point is size: a substructure's Lanczos run costs with its own equations and modes, and
+//! the reduced problem has Σ m_s + |B| equations instead of n. The 60 m solid track of the
+//! paper has 1e6 equations and 2 231 modes to 2.25 kHz; cut every few metres it becomes
+//! substructures of about 1e5 equations and an interface of a few hundred equations per cut.
+
+use std::time::Instant;
+
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, MatRef};
+
+use super::dense::generalized_symmetric;
+use super::dense::symmetric_eigen;
+use super::dense::{tall_times_add, tall_transpose_times};
+use super::factor::PencilAnalysis;
+use super::factor::ShiftedFactor;
+use super::real_modes::{real_modes, RealModeSettings, RealModes, SturmCheck};
+use super::sparse_ops::symmetric_matmat;
+use super::synthesis::sub_system;
+use super::EigenError;
+use crate::fe::{DofMap, NodeKind, SystemMatrices};
+
+/// One substructure's reduction.
+#[derive(Debug, Clone)]
+pub struct Substructure {
+    /// Its interior equations (of the component), ascending.
+    pub equations: Vec<usize>,
+    /// Fixed-interface modes (interior equations × modes).
+    pub modes: RealModes,
+    /// Residual vectors of the interface's inertia loads (interior equations × vectors),
+    /// M-orthonormal to the modes and each other.
+    pub residual: Mat<f64>,
+    /// Number of residual vectors (the columns of `residual` while the shapes are kept).
+    pub residual_count: usize,
+    /// K_II on the residual vectors: [Φ, X]ᵀ K_II X (modes + residual vectors × residual
+    /// vectors).
+    residual_stiffness: Mat<f64>,
+    /// The interface equations it touches, as positions in [`CraigBampton::interface`].
+    pub interface: Vec<usize>,
+    /// Constraint modes Ψ_s (interior equations × its interface equations).
+    pub constraint_modes: Mat<f64>,
+    /// The earlier substructure whose reduction this one re-uses (same matrices), if any.
+    pub copy_of: Option<usize>,
+    /// [Φ, X]ᵀ(M_IB + M_IIΨ) (coordinates × its interface equations).
+    coupling: Mat<f64>,
+    /// K_BI Ψ on its interface equations.
+    condensed_stiffness: Mat<f64>,
+    /// Ψᵀ M_IB + M_BI Ψ + Ψᵀ M_II Ψ on its interface equations.
+    condensed_mass: Mat<f64>,
+}
+
+/// Progress of a reduction, reported after each substructure.
+#[derive(Debug, Clone, Copy)]
+pub struct SubstructureProgress {
+    /// Substructures reduced so far.
+    pub done: usize,
+    /// Substructures in all.
+    pub total: usize,
+    /// Equations of the last one.
+    pub equations: usize,
+    /// Fixed-interface modes of the last one.
+    pub modes: usize,
+    /// The earlier substructure the last one re-used (same matrices), if any.
+    pub copy_of: Option<usize>,
+    /// Seconds since the start.
+    pub elapsed_seconds: f64,
+}
+
+/// A component reduced to fixed-interface and constraint modes.
+#[derive(Debug)]
+pub struct CraigBampton {
+    /// The interface equations of the component, ascending.
+    pub interface: Vec<usize>,
+    /// The substructures, in the order of their numbers.
+    pub substructures: Vec<Substructure>,
+    /// K_r and M_r on q = [η_1, …, η_S, u_B] (one pattern; damping and friction empty). Its
+    /// `dofs` numbers the reduced coordinates as pseudo-nodes of three equations each, so
+    /// only the equation count is meaningful.
+    pub reduced: SystemMatrices,
+    /// Seconds: the substructures' modes, their constraint modes and residual vectors, the
+    /// reduced matrices.
+    pub seconds: [f64; 3],
+    /// Whether the substructures' shapes were kept (for [`Self::expand`]).
+    pub shapes_kept: bool,
+}
+
+impl Substructure {
+    /// Generalised coordinates: its modes and residual vectors.
+    pub fn coordinates(&self) -> usize {
+        self.modes.len() + self.residual_count
+    }
+}
+
+impl CraigBampton {
+    /// Reduces `system`: `substructure[e]` is the substructure of equation e, `None` for an
+    /// interface equation; `settings.max_frequency_hz` is the interior modes' cutoff, and
+    /// `residual_depth` Krylov blocks of residual vectors of the interface's inertia loads
+    /// join each substructure's modes (0 for the classical reduction). Errors when two
+    /// substructures' interiors are coupled directly. Without `keep_shapes` the substructures'
+    /// modes, residual vectors and constraint modes are dropped once reduced (the reduced
+    /// problem alone, for models whose shapes do not fit in memory). `progress` hears each
+    /// finished substructure.
+    pub fn new(
+        system: &SystemMatrices,
+        substructure: &[Option<usize>],
+        settings: &RealModeSettings,
+        residual_depth: usize,
+        keep_shapes: bool,
+        progress: &mut dyn FnMut(SubstructureProgress),
+    ) -> Result<CraigBampton, EigenError> {
+        let n = system.size();
+        if substructure.len() != n {
+            return Err(EigenError::Input(
+                "one substructure entry per equation is needed".into(),
+            ));
+        }
+        check_uncoupled(system, substructure)?;
+        let count = substructure
+            .iter()
+            .flatten()
+            .map(|&s| s + 1)
+            .max()
+            .unwrap_or(0);
+        let interface: Vec<usize> = (0..n).filter(|&e| substructure[e].is_none()).collect();
+        let mut interface_position = vec![usize::MAX; n];
+        for (p, &e) in interface.iter().enumerate() {
+            interface_position[e] = p;
+        }
+        let start = Instant::now();
+        let mut seconds = [0.0; 3];
+        let mut substructures: Vec<Substructure> = Vec::with_capacity(count);
+        let mut templates: Vec<Template> = Vec::new();
+        for s in 0..count {
+            let keep: Vec<bool> = substructure.iter().map(|&x| x == Some(s)).collect();
+            let equations: Vec<usize> = (0..n).filter(|&e| keep[e]).collect();
+            if equations.is_empty() {
+                return Err(EigenError::Input(format!("substructure {s} is empty")));
+            }
+            let interior = sub_system(system, &keep);
+            let (touched, columns) =
+                interface_columns(system, &equations, &interface_position, s, substructure);
+            let reduced = match templates.iter().find(|t| t.matches(&interior, &columns)) {
+                Some(t) => Substructure {
+                    equations,
+                    interface: touched,
+                    copy_of: Some(t.substructure),
+                    ..substructures[t.substructure].clone()
+                },
+                None => {
+                    let (k_ib, m_ib) = dense_columns(equations.len(), &columns);
+                    let mut reduced = reduce(
+                        &interior,
+                        k_ib,
+                        m_ib,
+                        settings,
+                        residual_depth,
+                        &mut seconds,
+                    )?;
+                    if !keep_shapes {
+                        reduced.modes.shapes = Mat::zeros(0, 0);
+                        reduced.residual = Mat::zeros(0, 0);
+                        reduced.constraint_modes = Mat::zeros(0, 0);
+                    }
+                    templates.push(Template {
+                        substructure: s,
+                        stiffness: interior.stiffness,
+                        mass: interior.mass,
+                        columns,
+                    });
+                    Substructure {
+                        equations,
+                        interface: touched,
+                        ..reduced
+                    }
+                }
+            };
+            progress(SubstructureProgress {
+                done: s + 1,
+                total: count,
+                equations: reduced.equations.len(),
+                modes: reduced.modes.len(),
+                copy_of: reduced.copy_of,
+                elapsed_seconds: start.elapsed().as_secs_f64(),
+            });
+            substructures.push(reduced);
+        }
+        let t = Instant::now();
+        let reduced = reduced_system(system, &interface, &interface_position, &substructures);
+        seconds[2] += t.elapsed().as_secs_f64();
+        Ok(CraigBampton {
+            interface,
+            substructures,
+            reduced,
+            seconds,
+            shapes_kept: keep_shapes,
+        })
+    }
+
+    /// The reduced problem's modes to `settings.max_frequency_hz`: by the Sturm-checked
+    /// Lanczos, or for a reduced problem of at most [`DENSE_REDUCED`] equations (where the
+    /// modes sought can be most of the space) by the dense solver.
+    pub fn reduced_modes(&self, settings: &RealModeSettings) -> Result<RealModes, EigenError> {
+        if self.size() <= DENSE_REDUCED {
+            dense_modes(&self.reduced, settings.max_frequency_hz)
+        } else {
+            real_modes(&self.reduced, settings)
+        }
+    }
+
+    /// Equations of the reduced problem, Σ m_s + |B|.
+    pub fn size(&self) -> usize {
+        self.reduced.size()
+    }
+
+    /// The physical vectors (component equations × columns) of reduced vectors `q`; an error
+    /// when the shapes were not kept.
+    pub fn expand(&self, q: MatRef<'_, f64>) -> Result<Mat<f64>, EigenError> {
+        if !self.shapes_kept {
+            return Err(EigenError::Input(
+                "the substructures' shapes were not kept: physical vectors cannot be formed".into(),
+            ));
+        }
+        let n = self
+            .substructures
+            .iter()
+            .map(|s| s.equations.len())
+            .sum::<usize>()
+            + self.interface.len();
+        let columns = q.ncols();
+        let mut x = Mat::<f64>::zeros(n, columns);
+        let interface_offset = self.size() - self.interface.len();
+        for (p, &e) in self.interface.iter().enumerate() {
+            for c in 0..columns {
+                x[(e, c)] = q[(interface_offset + p, c)];
+            }
+        }
+        let mut offset = 0;
+        for s in &self.substructures {
+            let (m, r) = (s.modes.len(), s.residual.ncols());
+            let mut local = Mat::<f64>::zeros(s.equations.len(), columns);
+            tall_times_add(
+                local.as_mut(),
+                s.modes.shapes.as_ref(),
+                q.subrows(offset, m),
+                1.0,
+            );
+            tall_times_add(
+                local.as_mut(),
+                s.residual.as_ref(),
+                q.subrows(offset + m, r),
+                1.0,
+            );
+            let u = Mat::<f64>::from_fn(s.interface.len(), columns, |i, c| {
+                q[(interface_offset + s.interface[i], c)]
+            });
+            tall_times_add(local.as_mut(), s.constraint_modes.as_ref(), u.as_ref(), 1.0);
+            for (i, &e) in s.equations.iter().enumerate() {
+                for c in 0..columns {
+                    x[(e, c)] = local[(i, c)];
+                }
+            }
+            offset += m + r;
+        }
+        Ok(x)
+    }
+}
+
+/// The reduction of one substructure from its interior matrices and its interface columns
+/// K_IB, M_IB; `equations` and `interface` are left empty for the caller.
+fn reduce(
+    interior: &SystemMatrices,
+    k_ib: Mat<f64>,
+    m_ib: Mat<f64>,
+    settings: &RealModeSettings,
+    residual_depth: usize,
+    seconds: &mut [f64; 3],
+) -> Result<Substructure, EigenError> {
+    let t = Instant::now();
+    let modes = if interior.size() <= DENSE_SUBSTRUCTURE {
+        dense_modes(interior, settings.max_frequency_hz)?
+    } else {
+        real_modes(interior, settings)?
+    };
+    seconds[0] += t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let analysis = PencilAnalysis::new(&interior.stiffness, &interior.mass)?;
+    let factor = analysis.factor(0.0)?;
+    if factor.negative_pivots > 0 {
+        return Err(EigenError::Input(
+            "a substructure is not held by its interface: its fixed-interface stiffness is indefinite"
+                .into(),
+        ));
+    }
+    let mut psi = -&k_ib;
+    factor.solve_in_place(psi.as_mut());
+    // K_BI Ψ and Ψᵀ M_IB + M_BI Ψ + Ψᵀ M_II Ψ; each n_s × |B_s| block is dropped as soon as
+    // it has been used (they dominate the memory of a large substructure).
+    let condensed_stiffness = tall_transpose_times(k_ib.as_ref(), psi.as_ref());
+    drop(k_ib);
+    let m_psi = symmetric_matmat(&interior.mass, psi.as_ref());
+    let psi_m_ib = tall_transpose_times(psi.as_ref(), m_ib.as_ref());
+    let mut condensed_mass = tall_transpose_times(psi.as_ref(), m_psi.as_ref());
+    condensed_mass += &psi_m_ib;
+    condensed_mass += psi_m_ib.transpose();
+    // The interior's inertia load from interface motion, M_IB + M_II Ψ: its response beyond
+    // the kept modes is what the truncation misses.
+    let mut inertia_load = m_ib;
+    inertia_load += &m_psi;
+    drop(m_psi);
+    let residual = block_residual_vectors(
+        interior,
+        &factor,
+        modes.shapes.as_ref(),
+        inertia_load.as_ref(),
+        residual_depth,
+    );
+    seconds[1] += t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    // [Φ, X]ᵀ(M_IB + M_II Ψ) and [Φ, X]ᵀ K_II X.
+    let on_basis = |b: &Mat<f64>| {
+        stack(
+            tall_transpose_times(modes.shapes.as_ref(), b.as_ref()),
+            tall_transpose_times(residual.as_ref(), b.as_ref()),
+        )
+    };
+    let coupling = on_basis(&inertia_load);
+    drop(inertia_load);
+    let residual_stiffness = on_basis(&symmetric_matmat(&interior.stiffness, residual.as_ref()));
+    seconds[2] += t.elapsed().as_secs_f64();
+    Ok(Substructure {
+        equations: Vec::new(),
+        residual_count: residual.ncols(),
+        modes,
+        residual,
+        residual_stiffness,
+        interface: Vec::new(),
+        constraint_modes: psi,
+        copy_of: None,
+        coupling,
+        condensed_stiffness,
+        condensed_mass,
+    })
+}
+
+/// Reduced problems of at most this many equations are solved densely.
+pub const DENSE_REDUCED: usize = 2000;
+
+/// Substructures of at most this many equations get their modes from the dense solver (a
+/// Lanczos run of blocks of 16 can exhaust so small a space).
+const DENSE_SUBSTRUCTURE: usize = 800;
+
+/// The modes below `max_frequency_hz` of a small system from the dense generalised solver,
+/// each eigenvalue refined to the Rayleigh quotient φᵀKφ / φᵀMφ of its vector (the dense QR
+/// is accurate to ~ε λ_max absolutely, ~1e−9 relative for the lowest modes of an FE pencil;
+/// the quotient's error is quadratic in the vector's, Parlett §4.6), with their true
+/// residuals; the count is exact, so the Sturm check holds by construction.
+fn dense_modes(system: &SystemMatrices, max_frequency_hz: f64) -> Result<RealModes, EigenError> {
+    let start = Instant::now();
+    let (values, vectors) = generalized_symmetric(&system.stiffness, &system.mass)?;
+    let upper = (2.0 * std::f64::consts::PI * max_frequency_hz).powi(2);
+    // A margin, so that a mode whose refined eigenvalue crosses the cutoff is still seen.
+    let candidates: Vec<usize> = (0..values.len())
+        .filter(|&k| values[k] < upper * (1.0 + 1e-6))
+        .collect();
+    let n = system.size();
+    let mut all = Mat::from_fn(n, candidates.len(), |i, c| vectors[(i, candidates[c])]);
+    // The dense vectors are M-orthonormal only to ~ε κ(M) (1e−8 for a beam pencil); one
+    // Cholesky QR in the M inner product, Φ ← Φ R⁻¹ with ΦᵀMΦ = RᵀR, brings them to
+    // round-off, so that vectors deflated against them later lose no accuracy.
+    let gram = tall_transpose_times(
+        all.as_ref(),
+        symmetric_matmat(&system.mass, all.as_ref()).as_ref(),
+    );
+    let p = gram.nrows();
+    let gram = nalgebra::DMatrix::from_fn(p, p, |i, j| 0.5 * (gram[(i, j)] + gram[(j, i)]));
+    if let Some(l) = gram.cholesky() {
+        let r_inverse = l
+            .l()
+            .transpose()
+            .try_inverse()
+            .ok_or_else(|| EigenError::Input("dense modes: singular Gram matrix".into()))?;
+        let r_inverse = Mat::<f64>::from_fn(p, p, |i, j| r_inverse[(i, j)]);
+        let mut q = Mat::<f64>::zeros(n, p);
+        tall_times_add(q.as_mut(), all.as_ref(), r_inverse.as_ref(), 1.0);
+        all = q;
+    }
+    let (k_phi, m_phi) = (
+        symmetric_matmat(&system.stiffness, all.as_ref()),
+        symmetric_matmat(&system.mass, all.as_ref()),
+    );
+    let column_dot = |a: &Mat<f64>, b: &Mat<f64>, c: usize| -> f64 {
+        (0..n).map(|i| a[(i, c)] * b[(i, c)]).sum()
+    };
+    let mut modes: Vec<(f64, usize, f64)> = (0..candidates.len())
+        .map(|c| {
+            let l = column_dot(&all, &k_phi, c) / column_dot(&all, &m_phi, c);
+            let (mut r, mut kn, mut mn) = (0.0f64, 0.0f64, 0.0f64);
+            for i in 0..n {
+                r += (k_phi[(i, c)] - l * m_phi[(i, c)]).powi(2);
+                kn += k_phi[(i, c)].powi(2);
+                mn += m_phi[(i, c)].powi(2);
+            }
+            let residual = r.sqrt() / kn.sqrt().max(l.abs() * mn.sqrt()).max(f64::MIN_POSITIVE);
+            (l, c, residual)
+        })
+        .filter(|&(l, _, _)| l < upper)
+        .collect();
+    modes.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(RealModes {
+        eigenvalues: modes.iter().map(|m| m.0).collect(),
+        shapes: Mat::from_fn(n, modes.len(), |i, k| all[(i, modes[k].1)]),
+        residuals: modes.iter().map(|m| m.2).collect(),
+        sturm: SturmCheck {
+            lower_shift: 0.0,
+            upper_shift: upper,
+            expected: modes.len(),
+            found: modes.len(),
+        },
+        shifts: Vec::new(),
+        factorization_seconds: 0.0,
+        total_seconds: start.elapsed().as_secs_f64(),
+        factor_nonzeros: 0,
+    })
+}
+
+/// A reduced substructure's matrices, to recognise a later one with the same matrices (the
+/// repeated bays of a uniform track: translates, equal to round-off), whose reduction is then
+/// re-used instead of recomputed.
+struct Template {
+    substructure: usize,
+    stiffness: SparseColMat<usize, f64>,
+    mass: SparseColMat<usize, f64>,
+    columns: InterfaceColumns,
+}
+
+/// Entries of a re-used substructure's matrices may differ from its template's by this much
+/// relative to the largest entry (round-off of translated coordinates is ~1e−13).
+const TEMPLATE_TOLERANCE: f64 = 1e-10;
+
+impl Template {
+    /// Whether `interior` and `columns` equal the template's: same patterns, every entry
+    /// within [`TEMPLATE_TOLERANCE`] of the largest.
+    fn matches(&self, interior: &SystemMatrices, columns: &InterfaceColumns) -> bool {
+        let same_matrix = |a: &SparseColMat<usize, f64>, b: &SparseColMat<usize, f64>| {
+            let scale = a.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            a.nrows() == b.nrows()
+                && a.symbolic().col_ptr() == b.symbolic().col_ptr()
+                && a.symbolic().row_idx() == b.symbolic().row_idx()
+                && a.val()
+                    .iter()
+                    .zip(b.val())
+                    .all(|(x, y)| (x - y).abs() <= TEMPLATE_TOLERANCE * scale)
+        };
+        let same_columns = || {
+            let scale = |i: usize| {
+                self.columns.iter().flatten().fold(0.0f64, |m, e| {
+                    m.max(if i == 0 { e.1.abs() } else { e.2.abs() })
+                })
+            };
+            let (k_scale, m_scale) = (scale(0), scale(1));
+            self.columns.len() == columns.len()
+                && self.columns.iter().zip(columns).all(|(a, b)| {
+                    a.len() == b.len()
+                        && a.iter().zip(b).all(|(x, y)| {
+                            x.0 == y.0
+                                && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * k_scale
+                                && (x.2 - y.2).abs() <= TEMPLATE_TOLERANCE * m_scale
+                        })
+                })
+        };
+        same_matrix(&self.stiffness, &interior.stiffness)
+            && same_matrix(&self.mass, &interior.mass)
+            && same_columns()
+    }
+}
+
+/// The rows of `top` above those of `bottom`.
+fn stack(top: Mat<f64>, bottom: Mat<f64>) -> Mat<f64> {
+    let split = top.nrows();
+    Mat::from_fn(split + bottom.nrows(), top.ncols(), |i, j| {
+        if i < split {
+            top[(i, j)]
+        } else {
+            bottom[(i - split, j)]
+        }
+    })
+}
+
+/// Residual vectors of the loads F (columns) to `depth` Krylov blocks, as
+/// [`super::synthesis::residual_vectors`] but blocked for hundreds of loads:
+/// X₁ = K⁻¹F, X_{d+1} = K⁻¹ M X_d, each block M-orthogonalised twice against the modes Φ and
+/// the blocks before it (matrix products), then M-orthonormalised through the eigenvectors of
+/// its Gram matrix XᵀMX (twice), dropping the directions whose M-norm fell below 1e−12 of the
+/// unit-normalised column's (already spanned: [`RESIDUAL_DROP`]). Empty for depth 0.
+fn block_residual_vectors(
+    interior: &SystemMatrices,
+    factor: &ShiftedFactor<'_>,
+    modes: MatRef<'_, f64>,
+    loads: MatRef<'_, f64>,
+    depth: usize,
+) -> Mat<f64> {
+    let n = interior.size();
+    let mass_modes = symmetric_matmat(&interior.mass, modes);
+    let mut kept: Vec<(Mat<f64>, Mat<f64>)> = Vec::new();
+    let mut rhs = loads.to_owned();
+    for _ in 0..depth {
+        let mut x = rhs;
+        factor.solve_in_place(x.as_mut());
+        // Unit M-norm columns, so that the drop tolerance is relative.
+        let mx = symmetric_matmat(&interior.mass, x.as_ref());
+        for c in 0..x.ncols() {
+            let norm = x
+                .col(c)
+                .iter()
+                .zip(mx.col(c).iter())
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt();
+            if norm > 0.0 {
+                x.col_mut(c).iter_mut().for_each(|v| *v /= norm);
+            }
+        }
+        // Deflate twice and orthonormalise, dropping what deflation left below the threshold;
+        // then deflate the unit directions once more: one that kept its size is new, one that
+        // lost more than half of it was round-off magnified by its normalisation (a load
+        // already spanned, as when the modes fill a small substructure) and is dropped.
+        for (passes, drop_below) in [(2, RESIDUAL_DROP), (1, 0.25)] {
+            for _pass in 0..passes {
+                let c = tall_transpose_times(mass_modes.as_ref(), x.as_ref());
+                tall_times_add(x.as_mut(), modes, c.as_ref(), -1.0);
+                for (q, mq) in &kept {
+                    let c = tall_transpose_times(mq.as_ref(), x.as_ref());
+                    tall_times_add(x.as_mut(), q.as_ref(), c.as_ref(), -1.0);
+                }
+            }
+            x = gram_orthonormal(interior, x, drop_below);
+        }
+        if x.ncols() == 0 {
+            break;
+        }
+        let mx = symmetric_matmat(&interior.mass, x.as_ref());
+        rhs = mx.clone();
+        kept.push((x, mx));
+    }
+    let total: usize = kept.iter().map(|(q, _)| q.ncols()).sum();
+    let mut residual = Mat::<f64>::zeros(n, total);
+    let mut column = 0;
+    for (q, _) in &kept {
+        residual.subcols_mut(column, q.ncols()).copy_from(q);
+        column += q.ncols();
+    }
+    residual
+}
+
+/// A residual direction is dropped when deflation left less than 1e−12 of its M-norm (the
+/// squared norm below this): round-off of the two Gram–Schmidt passes is ~1e−15, and the
+/// directions left at 1e−8…1e−12 still carry accuracy (dropping below 1e−8 took the solid
+/// test track's error with two blocks from 4e−12 to 4e−10).
+const RESIDUAL_DROP: f64 = 1e-24;
+
+/// X U D^{-1/2} for the eigenpairs (D, U) of XᵀMX with D above `drop_below`: an M-orthonormal
+/// basis of what X spans beyond that tolerance. With columns of unit M-norm before their
+/// deflation, D is the squared M-norm left of a unit combination, so the threshold is
+/// absolute — not relative to the block's largest remainder, which may itself be small when
+/// the block is nearly spanned (a relative threshold kept a round-off direction there, and
+/// the reduced M lost its definiteness).
+fn gram_orthonormal(interior: &SystemMatrices, x: Mat<f64>, drop_below: f64) -> Mat<f64> {
+    let mx = symmetric_matmat(&interior.mass, x.as_ref());
+    let g = tall_transpose_times(x.as_ref(), mx.as_ref());
+    let p = g.nrows();
+    let (values, vectors) = symmetric_eigen(nalgebra::DMatrix::from_fn(p, p, |i, j| {
+        0.5 * (g[(i, j)] + g[(j, i)])
+    }));
+    let keep: Vec<usize> = (0..p)
+        .filter(|&k| values[k] > drop_below && values[k] > 0.0)
+        .collect();
+    let transform = Mat::<f64>::from_fn(p, keep.len(), |i, c| {
+        vectors[(i, keep[c])] / values[keep[c]].sqrt()
+    });
+    let mut q = Mat::<f64>::zeros(x.nrows(), keep.len());
+    tall_times_add(q.as_mut(), x.as_ref(), transform.as_ref(), 1.0);
+    q
+}
+
+/// Errors when K or M couples the interiors of two substructures.
+fn check_uncoupled(
+    system: &SystemMatrices,
+    substructure: &[Option<usize>],
+) -> Result<(), EigenError> {
+    for a in [&system.stiffness, &system.mass] {
+        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        for j in 0..a.ncols() {
+            let Some(sj) = substructure[j] else { continue };
+            for p in col_ptr[j]..col_ptr[j + 1] {
+                if let Some(si) = substructure[row_idx[p]] {
+                    if si != sj && values[p] != 0.0 {
+                        return Err(EigenError::Input(format!(
+                            "substructures {si} and {sj} are coupled without an interface (equations {} and {j})",
+                            row_idx[p]
+                        )));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Per interface column a substructure touches: (interior row, K entry, M entry).
+type InterfaceColumns = Vec<Vec<(usize, f64, f64)>>;
+
+/// The interface equations that substructure `s` touches (positions in the interface list)
+/// and its entries of K_IB, M_IB in those columns.
+fn interface_columns(
+    system: &SystemMatrices,
+    equations: &[usize],
+    interface_position: &[usize],
+    s: usize,
+    substructure: &[Option<usize>],
+) -> (Vec<usize>, InterfaceColumns) {
+    let mut local = vec![usize::MAX; system.size()];
+    for (i, &e) in equations.iter().enumerate() {
+        local[e] = i;
+    }
+    let (k, m) = (&system.stiffness, &system.mass);
+    let (col_ptr, row_idx) = (k.symbolic().col_ptr(), k.symbolic().row_idx());
+    let mut touched = Vec::new();
+    let mut columns = Vec::new();
+    for j in (0..system.size()).filter(|&j| substructure[j].is_none()) {
+        let entries: Vec<(usize, f64, f64)> = (col_ptr[j]..col_ptr[j + 1])
+            .filter(|&p| substructure[row_idx[p]] == Some(s))
+            .map(|p| (local[row_idx[p]], k.val()[p], m.val()[p]))
+            .filter(|&(_, kv, mv)| kv != 0.0 || mv != 0.0)
+            .collect();
+        if !entries.is_empty() {
+            touched.push(interface_position[j]);
+            columns.push(entries);
+        }
+    }
+    (touched, columns)
+}
+
+/// K_IB and M_IB as dense blocks (`rows` interior equations × the columns).
+fn dense_columns(rows: usize, columns: &InterfaceColumns) -> (Mat<f64>, Mat<f64>) {
+    let mut k_ib = Mat::<f64>::zeros(rows, columns.len());
+    let mut m_ib = Mat::<f64>::zeros(rows, columns.len());
+    for (c, entries) in columns.iter().enumerate() {
+        for &(i, kv, mv) in entries {
+            k_ib[(i, c)] = kv;
+            m_ib[(i, c)] = mv;
+        }
+    }
+    (k_ib, m_ib)
+}
+
+/// The reduced K_r and M_r, one pattern, from each substructure's blocks.
+fn reduced_system(
+    system: &SystemMatrices,
+    interface: &[usize],
+    interface_position: &[usize],
+    substructures: &[Substructure],
+) -> SystemMatrices {
+    let modal: usize = substructures.iter().map(Substructure::coordinates).sum();
+    let b = interface.len();
+    let size = modal + b;
+    // The interface block, dense: K_BB and M_BB of the component plus the condensed parts.
+    let (mut k_bb, mut m_bb) = (Mat::<f64>::zeros(b, b), Mat::<f64>::zeros(b, b));
+    let (k, m) = (&system.stiffness, &system.mass);
+    let (col_ptr, row_idx) = (k.symbolic().col_ptr(), k.symbolic().row_idx());
+    for (pj, &j) in interface.iter().enumerate() {
+        for p in col_ptr[j]..col_ptr[j + 1] {
+            let pi = interface_position[row_idx[p]];
+            if pi != usize::MAX {
+                k_bb[(pi, pj)] += k.val()[p];
+                m_bb[(pi, pj)] += m.val()[p];
+            }
+        }
+    }
+    for s in substructures {
+        for (a, &pa) in s.interface.iter().enumerate() {
+            for (c, &pc) in s.interface.iter().enumerate() {
+                k_bb[(pa, pc)] += s.condensed_stiffness[(a, c)];
+                m_bb[(pa, pc)] += s.condensed_mass[(a, c)];
+            }
+        }
+    }
+    // (row, column, k, m) of every stored entry, both triangles.
+    let mut entries: Vec<(usize, usize, f64, f64)> = Vec::new();
+    let mut offset = 0;
+    for s in substructures {
+        let (m, v) = (s.modes.len(), s.coordinates());
+        // K on [Φ, X]: Λ, then the residual vectors' columns (and their transpose);
+        // M: the identity, the basis being M-orthonormal.
+        for i in 0..v {
+            for j in 0..v {
+                let k = match (i < m, j < m) {
+                    (true, true) => {
+                        if i == j {
+                            s.modes.eigenvalues[i]
+                        } else {
+                            continue;
+                        }
+                    }
+                    (_, false) => s.residual_stiffness[(i, j - m)],
+                    (false, true) => s.residual_stiffness[(j, i - m)],
+                };
+                entries.push((offset + i, offset + j, k, if i == j { 1.0 } else { 0.0 }));
+            }
+        }
+        for (c, &pc) in s.interface.iter().enumerate() {
+            for i in 0..v {
+                let value = s.coupling[(i, c)];
+                entries.push((offset + i, modal + pc, 0.0, value));
+                entries.push((modal + pc, offset + i, 0.0, value));
+            }
+        }
+        offset += v;
+    }
+    for j in 0..b {
+        for i in 0..b {
+            let (kv, mv) = (
+                0.5 * (k_bb[(i, j)] + k_bb[(j, i)]),
+                0.5 * (m_bb[(i, j)] + m_bb[(j, i)]),
+            );
+            if kv != 0.0 || mv != 0.0 {
+                entries.push((modal + i, modal + j, kv, mv));
+            }
+        }
+    }
+    let triplets = |value: fn(&(usize, usize, f64, f64)) -> f64| {
+        let t: Vec<Triplet<usize, usize, f64>> = entries
+            .iter()
+            .map(|e| Triplet::new(e.0, e.1, value(e)))
+            .collect();
+        SparseColMat::try_new_from_triplets(size, size, &t).expect("valid reduced entries")
+    };
+    let stiffness = triplets(|e| e.2);
+    let mass = triplets(|e| e.3);
+    let empty = SparseColMat::try_new_from_triplets(size, size, &[]).expect("empty matrix");
+    SystemMatrices {
+        mass,
+        damping: empty.clone(),
+        stiffness,
+        friction_stiffness: empty,
+        dofs: pseudo_dofs(size),
+    }
+}
+
+/// A numbering of `size` equations as pseudo-nodes of three, the surplus of the last fixed.
+fn pseudo_dofs(size: usize) -> DofMap {
+    let nodes = size.div_ceil(3);
+    let fixed: Vec<usize> = (size..3 * nodes).collect();
+    DofMap::new(&vec![NodeKind::Solid; nodes], &fixed)
+}
