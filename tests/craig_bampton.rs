@@ -45,18 +45,15 @@ fn check(
     };
     let cb = CraigBampton::new(&track, &substructure, &interior, depth, true, &mut |_| {}).unwrap();
     let reduced = cb.reduced_modes(&band).unwrap();
-    let worst = reduced
+    // Relative errors, floored at 1e−6 of the band's eigenvalue for the zero modes.
+    let errors: Vec<f64> = reduced
         .eigenvalues
         .iter()
         .zip(&whole.eigenvalues)
         .map(|(r, w)| (r - w) / w.abs().max(1e-6 * band.max_frequency_hz.powi(2)))
-        .fold(f64::NEG_INFINITY, f64::max);
-    let lowest = reduced
-        .eigenvalues
-        .iter()
-        .zip(&whole.eigenvalues)
-        .map(|(r, w)| (r - w) / w.abs().max(1e-6 * band.max_frequency_hz.powi(2)))
-        .fold(f64::INFINITY, f64::min);
+        .collect();
+    let worst = errors.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lowest = errors.iter().copied().fold(f64::INFINITY, f64::min);
     let shapes = cb.expand(reduced.shapes.as_ref()).unwrap();
     let n = track.size();
     let residual = (0..reduced.len())
