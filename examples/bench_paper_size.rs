@@ -7,10 +7,12 @@
 //! track component (rails, sleepers, fasteners, supports) has 1 008 920 equations and
 //! 2 231 modes below the component cutoff 1.5 × 1 500 Hz — 18 GB of shapes, and a whole-track
 //! Lanczos that converges about one mode per 2.5 s here (measured: 53 modes in 280 s, 14.5 GB).
+//! Measured with these defaults (docs/performance.md): 24 min, 11.4 GiB peak, the reduced
+//! mode counts equal to the whole track's Sturm counts at 1 500 and 2 250 Hz.
 //! Instead the track is cut through both rails at mid-span every `--bays` sleeper bays
 //! ([`cut_positions_m`]); each substructure is reduced to its fixed-interface modes (to
-//! `--interior-factor` × the cutoff) and one block of residual vectors of its interface's
-//! inertia loads, with the cuts' rail nodes kept whole ([`CraigBampton`]); the reduced problem
+//! `--interior-factor` × the cutoff) and `--residual-depth` blocks of residual vectors of its
+//! interface's inertia loads, with the cuts' rail nodes kept whole ([`CraigBampton`]); the reduced problem
 //! (Σ modes + residual vectors + interface equations) is solved by the same Sturm-checked
 //! Lanczos. One factorisation of the whole track at the cutoff and at f_extract checks the
 //! reduced mode counts against the Sturm counts. The wheelset component is solved whole, as
@@ -22,7 +24,7 @@
 //! ```sh
 //! cargo run --release --example bench_paper_size
 //! #   --track-length-m 60 --coarse-length-m 0.025 --section-element-m 0.02
-//! #   --f-extract-hz 1500 --bays 10 --interior-factor 2 --residual-depth 1
+//! #   --f-extract-hz 1500 --bays 10 --interior-factor 1.2 --residual-depth 2
 //! ```
 
 use std::time::Instant;
@@ -54,8 +56,8 @@ fn parse_options() -> Options {
         section_element_m: 0.02,
         f_extract_hz: 1500.0,
         bays: 10,
-        interior_factor: 2.0,
-        residual_depth: 1,
+        interior_factor: 1.2,
+        residual_depth: 2,
     };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = || -> ! {
