@@ -12,12 +12,9 @@ use corrugation::fe::model::MassKind;
 use corrugation::fe::{Material, Model};
 use corrugation::mesh::{Block, BlockSpec};
 
-fn peak_memory_mib() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib / 1024.0)
-}
+#[path = "common/memory.rs"]
+mod memory;
+use memory::*;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -39,6 +39,10 @@ use corrugation::stability::synthesis::wheelset_equations;
 use corrugation::stability::track_substructures::{cut_positions_m, track_substructures};
 use corrugation::stability::{OperatingPoint, StabilityConfig};
 
+#[path = "common/memory.rs"]
+mod memory;
+use memory::*;
+
 struct Options {
     track_length_m: f64,
     coarse_length_m: f64,
@@ -87,22 +91,6 @@ fn parse_options() -> Options {
     o
 }
 
-/// Peak resident memory since the last [`reset_peak_memory`] (MiB).
-fn peak_memory_mib() -> f64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?.to_string();
-            line.split_whitespace().nth(1)?.parse::<f64>().ok()
-        })
-        .map_or(f64::NAN, |kib| kib / 1024.0)
-}
-
-/// Resets VmHWM to the current resident size (Linux ≥ 4.0).
-fn reset_peak_memory() {
-    let _ = std::fs::write("/proc/self/clear_refs", "5");
-}
-
 struct Row {
     phase: &'static str,
     seconds: f64,
@@ -135,7 +123,7 @@ fn main() {
         rows.push(Row {
             phase,
             seconds: t.elapsed().as_secs_f64(),
-            peak_mib: peak_memory_mib(),
+            peak_mib: peak_memory_mib().unwrap_or(f64::NAN),
             detail,
         });
         eprintln!("{phase}: {:.1} s", t.elapsed().as_secs_f64());
@@ -207,7 +195,7 @@ fn main() {
                     .map(|c| format!(" (same matrices as {}: re-used)", c + 1))
                     .unwrap_or_default(),
                 p.elapsed_seconds,
-                peak_memory_mib()
+                peak_memory_mib().unwrap_or(f64::NAN)
             )
         },
     )
@@ -246,17 +234,14 @@ fn main() {
     );
 
     let t = Instant::now();
-    let reduced = if cb.size() <= corrugation::eigen::craig_bampton::DENSE_REDUCED {
-        cb.reduced_modes(&settings)
-    } else {
-        real_modes_with_progress(&cb.reduced, &settings, &mut |p| {
+    let reduced = cb
+        .reduced_modes(&settings, &mut |p| {
             eprintln!(
                 "  reduced track: {} / {} modes after {:.0} s",
                 p.found, p.expected, p.elapsed_seconds
             )
         })
-    }
-    .expect("reduced track modes");
+        .expect("reduced track modes");
     let in_band = reduced
         .frequencies_hz()
         .iter()

@@ -45,6 +45,10 @@ use corrugation::stability::config::Fidelity;
 use corrugation::stability::model::build_stability_model;
 use corrugation::stability::{OperatingPoint, StabilityConfig};
 
+#[path = "common/memory.rs"]
+mod memory;
+use memory::*;
+
 struct Options {
     models: Vec<String>,
     quick: bool,
@@ -158,27 +162,6 @@ fn config_of(name: &str) -> Option<StabilityConfig> {
         _ => return None,
     }
     Some(c)
-}
-
-/// Peak resident memory of this process since the last [`reset_peak_memory`] (MiB).
-fn peak_memory_mib() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib / 1024.0)
-}
-
-/// Resets VmHWM to the current resident size (Linux ≥ 4.0), so that each model's peak is its
-/// own.
-fn reset_peak_memory() {
-    let _ = std::fs::write("/proc/self/clear_refs", "5");
-}
-
-fn resident_mib(pid: u32) -> Option<f64> {
-    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib / 1024.0)
 }
 
 struct Ours {

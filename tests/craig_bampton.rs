@@ -44,7 +44,7 @@ fn check(
         ..Default::default()
     };
     let cb = CraigBampton::new(&track, &substructure, &interior, depth, true, &mut |_| {}).unwrap();
-    let reduced = cb.reduced_modes(&band).unwrap();
+    let reduced = cb.reduced_modes(&band, &mut |_| {}).unwrap();
     // Relative errors, floored at 1e−6 of the band's eigenvalue for the zero modes.
     let errors: Vec<f64> = reduced
         .eigenvalues

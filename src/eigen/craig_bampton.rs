@@ -31,14 +31,14 @@ use std::time::Instant;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatRef};
 
-use super::dense::generalized_symmetric;
-use super::dense::symmetric_eigen;
-use super::dense::{tall_times_add, tall_transpose_times};
-use super::factor::PencilAnalysis;
-use super::factor::ShiftedFactor;
-use super::real_modes::{real_modes, RealModeSettings, RealModes, SturmCheck};
-use super::sparse_ops::symmetric_matmat;
-use super::synthesis::sub_system;
+use super::dense::{generalized_symmetric, symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::factor::{PencilAnalysis, ShiftedFactor};
+use super::real_modes::{
+    real_modes, real_modes_with_progress, relative_residual, Progress, RealModeSettings, RealModes,
+    SturmCheck,
+};
+use super::sparse_ops::{dot, symmetric_matmat};
+use super::synthesis::{coupling_across, sub_system};
 use super::EigenError;
 use crate::fe::{DofMap, NodeKind, SystemMatrices};
 
@@ -136,7 +136,15 @@ impl CraigBampton {
                 "one substructure entry per equation is needed".into(),
             ));
         }
-        check_uncoupled(system, substructure)?;
+        if let Some((i, j)) =
+            coupling_across(&[&system.stiffness, &system.mass], |e| substructure[e])
+        {
+            return Err(EigenError::Input(format!(
+                "substructures {} and {} are coupled without an interface (equations {i} and {j})",
+                substructure[i].unwrap_or_default(),
+                substructure[j].unwrap_or_default()
+            )));
+        }
         let count = substructure
             .iter()
             .flatten()
@@ -219,13 +227,18 @@ impl CraigBampton {
     }
 
     /// The reduced problem's modes to `settings.max_frequency_hz`: by the Sturm-checked
-    /// Lanczos, or for a reduced problem of at most [`DENSE_REDUCED`] equations (where the
-    /// modes sought can be most of the space) by the dense solver.
-    pub fn reduced_modes(&self, settings: &RealModeSettings) -> Result<RealModes, EigenError> {
+    /// Lanczos (`progress` hears each of its shifts), or for a reduced problem of at most
+    /// [`DENSE_REDUCED`] equations (where the modes sought can be most of the space) by the
+    /// dense solver.
+    pub fn reduced_modes(
+        &self,
+        settings: &RealModeSettings,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<RealModes, EigenError> {
         if self.size() <= DENSE_REDUCED {
             dense_modes(&self.reduced, settings.max_frequency_hz)
         } else {
-            real_modes(&self.reduced, settings)
+            real_modes_with_progress(&self.reduced, settings, progress)
         }
     }
 
@@ -258,7 +271,7 @@ impl CraigBampton {
         }
         let mut offset = 0;
         for s in &self.substructures {
-            let (m, r) = (s.modes.len(), s.residual.ncols());
+            let (m, r) = (s.modes.len(), s.residual_count);
             let mut local = Mat::<f64>::zeros(s.equations.len(), columns);
             tall_times_add(
                 local.as_mut(),
@@ -365,7 +378,7 @@ fn reduce(
 }
 
 /// Reduced problems of at most this many equations are solved densely.
-pub const DENSE_REDUCED: usize = 2000;
+const DENSE_REDUCED: usize = 2000;
 
 /// Substructures of at most this many equations get their modes from the dense solver (a
 /// Lanczos run of blocks of 16 can exhaust so small a space).
@@ -410,20 +423,11 @@ fn dense_modes(system: &SystemMatrices, max_frequency_hz: f64) -> Result<RealMod
         symmetric_matmat(&system.stiffness, all.as_ref()),
         symmetric_matmat(&system.mass, all.as_ref()),
     );
-    let column_dot = |a: &Mat<f64>, b: &Mat<f64>, c: usize| -> f64 {
-        (0..n).map(|i| a[(i, c)] * b[(i, c)]).sum()
-    };
     let mut modes: Vec<(f64, usize, f64)> = (0..candidates.len())
         .map(|c| {
-            let l = column_dot(&all, &k_phi, c) / column_dot(&all, &m_phi, c);
-            let (mut r, mut kn, mut mn) = (0.0f64, 0.0f64, 0.0f64);
-            for i in 0..n {
-                r += (k_phi[(i, c)] - l * m_phi[(i, c)]).powi(2);
-                kn += k_phi[(i, c)].powi(2);
-                mn += m_phi[(i, c)].powi(2);
-            }
-            let residual = r.sqrt() / kn.sqrt().max(l.abs() * mn.sqrt()).max(f64::MIN_POSITIVE);
-            (l, c, residual)
+            let (x, kx, mx) = (column(&all, c), column(&k_phi, c), column(&m_phi, c));
+            let l = dot(x, kx) / dot(x, mx);
+            (l, c, relative_residual(x, mx, kx, l, 0.0).1)
         })
         .filter(|&(l, _, _)| l < upper)
         .collect();
@@ -474,12 +478,9 @@ impl Template {
                     .all(|(x, y)| (x - y).abs() <= TEMPLATE_TOLERANCE * scale)
         };
         let same_columns = || {
-            let scale = |i: usize| {
-                self.columns.iter().flatten().fold(0.0f64, |m, e| {
-                    m.max(if i == 0 { e.1.abs() } else { e.2.abs() })
-                })
-            };
-            let (k_scale, m_scale) = (scale(0), scale(1));
+            let entries = || self.columns.iter().flatten();
+            let k_scale = entries().fold(0.0f64, |m, e| m.max(e.1.abs()));
+            let m_scale = entries().fold(0.0f64, |m, e| m.max(e.2.abs()));
             self.columns.len() == columns.len()
                 && self.columns.iter().zip(columns).all(|(a, b)| {
                     a.len() == b.len()
@@ -524,9 +525,11 @@ fn block_residual_vectors(
     let n = interior.size();
     let mass_modes = symmetric_matmat(&interior.mass, modes);
     let mut kept: Vec<(Mat<f64>, Mat<f64>)> = Vec::new();
-    let mut rhs = loads.to_owned();
     for _ in 0..depth {
-        let mut x = rhs;
+        // The next block's right-hand side: the loads, then M times the last block.
+        let mut x = kept
+            .last()
+            .map_or_else(|| loads.to_owned(), |(_, mq)| mq.clone());
         factor.solve_in_place(x.as_mut());
         // Unit M-norm columns, so that the drop tolerance is relative.
         let mx = symmetric_matmat(&interior.mass, x.as_ref());
@@ -547,6 +550,7 @@ fn block_residual_vectors(
         // then deflate the unit directions once more: one that kept its size is new, one that
         // lost more than half of it was round-off magnified by its normalisation (a load
         // already spanned, as when the modes fill a small substructure) and is dropped.
+        let mut mx = Mat::<f64>::zeros(n, 0);
         for (passes, drop_below) in [(2, RESIDUAL_DROP), (1, 0.25)] {
             for _pass in 0..passes {
                 let c = tall_transpose_times(mass_modes.as_ref(), x.as_ref());
@@ -556,13 +560,11 @@ fn block_residual_vectors(
                     tall_times_add(x.as_mut(), q.as_ref(), c.as_ref(), -1.0);
                 }
             }
-            x = gram_orthonormal(interior, x, drop_below);
+            (x, mx) = gram_orthonormal(interior, x, drop_below);
         }
         if x.ncols() == 0 {
             break;
         }
-        let mx = symmetric_matmat(&interior.mass, x.as_ref());
-        rhs = mx.clone();
         kept.push((x, mx));
     }
     let total: usize = kept.iter().map(|(q, _)| q.ncols()).sum();
@@ -581,13 +583,22 @@ fn block_residual_vectors(
 /// test track's error with two blocks from 4e−12 to 4e−10).
 const RESIDUAL_DROP: f64 = 1e-24;
 
-/// X U D^{-1/2} for the eigenpairs (D, U) of XᵀMX with D above `drop_below`: an M-orthonormal
-/// basis of what X spans beyond that tolerance. With columns of unit M-norm before their
+/// Column `c` of `a` as a slice.
+fn column(a: &Mat<f64>, c: usize) -> &[f64] {
+    a.col(c).try_as_col_major().expect("contiguous").as_slice()
+}
+
+/// Q = X U D^{-1/2} for the eigenpairs (D, U) of XᵀMX with D above `drop_below`, and MQ: an
+/// M-orthonormal basis of what X spans beyond that tolerance. With columns of unit M-norm before their
 /// deflation, D is the squared M-norm left of a unit combination, so the threshold is
 /// absolute — not relative to the block's largest remainder, which may itself be small when
 /// the block is nearly spanned (a relative threshold kept a round-off direction there, and
 /// the reduced M lost its definiteness).
-fn gram_orthonormal(interior: &SystemMatrices, x: Mat<f64>, drop_below: f64) -> Mat<f64> {
+fn gram_orthonormal(
+    interior: &SystemMatrices,
+    x: Mat<f64>,
+    drop_below: f64,
+) -> (Mat<f64>, Mat<f64>) {
     let mx = symmetric_matmat(&interior.mass, x.as_ref());
     let g = tall_transpose_times(x.as_ref(), mx.as_ref());
     let p = g.nrows();
@@ -602,31 +613,9 @@ fn gram_orthonormal(interior: &SystemMatrices, x: Mat<f64>, drop_below: f64) -> 
     });
     let mut q = Mat::<f64>::zeros(x.nrows(), keep.len());
     tall_times_add(q.as_mut(), x.as_ref(), transform.as_ref(), 1.0);
-    q
-}
-
-/// Errors when K or M couples the interiors of two substructures.
-fn check_uncoupled(
-    system: &SystemMatrices,
-    substructure: &[Option<usize>],
-) -> Result<(), EigenError> {
-    for a in [&system.stiffness, &system.mass] {
-        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        for j in 0..a.ncols() {
-            let Some(sj) = substructure[j] else { continue };
-            for p in col_ptr[j]..col_ptr[j + 1] {
-                if let Some(si) = substructure[row_idx[p]] {
-                    if si != sj && values[p] != 0.0 {
-                        return Err(EigenError::Input(format!(
-                            "substructures {si} and {sj} are coupled without an interface (equations {} and {j})",
-                            row_idx[p]
-                        )));
-                    }
-                }
-            }
-        }
-    }
-    Ok(())
+    let mut mq = Mat::<f64>::zeros(x.nrows(), keep.len());
+    tall_times_add(mq.as_mut(), mx.as_ref(), transform.as_ref(), 1.0);
+    (q, mq)
 }
 
 /// Per interface column a substructure touches: (interior row, K entry, M entry).

@@ -433,7 +433,7 @@ fn next_shift(current: f64, found: &[f64], pending: &[f64], batch: usize, upper:
 /// `stiffness_vector` = Kφ of the unnormalised vector. The floor s‖Mφ‖ (s = |σ₀|, the
 /// magnitude of the first shift) makes the residual of a rigid-body mode, where Kφ ≈ 0,
 /// relative to the interval's scale instead of to round-off.
-fn relative_residual(
+pub(super) fn relative_residual(
     vector: &[f64],
     mass_vector: &[f64],
     stiffness_vector: &[f64],

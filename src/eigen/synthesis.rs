@@ -59,6 +59,28 @@ pub fn sub_system(system: &SystemMatrices, keep: &[bool]) -> SystemMatrices {
     }
 }
 
+/// The first stored nonzero of `matrices` that joins two different parts, as (row, column),
+/// where `part(e)` is the part of equation e; equations of no part (`None`: an interface)
+/// may join anything.
+pub fn coupling_across(
+    matrices: &[&SparseColMat<usize, f64>],
+    part: impl Fn(usize) -> Option<usize>,
+) -> Option<(usize, usize)> {
+    for a in matrices {
+        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        for j in 0..a.ncols() {
+            let Some(pj) = part(j) else { continue };
+            for p in col_ptr[j]..col_ptr[j + 1] {
+                let i = row_idx[p];
+                if values[p] != 0.0 && part(i).is_some_and(|pi| pi != pj) {
+                    return Some((i, j));
+                }
+            }
+        }
+    }
+    None
+}
+
 /// Rows and columns of `a` with a local number; the map is monotone, so row indices stay
 /// sorted and two matrices of one pattern keep one pattern.
 fn restrict(

@@ -17,7 +17,7 @@ use super::config::StabilityConfig;
 use super::model::StabilityModel;
 use crate::eigen::residual_modes::{ResidualLoad, ResidualModes};
 use crate::eigen::synthesis::{
-    residual_vectors, sub_system, synthesize_with_residual_modes, ComponentBasis,
+    coupling_across, residual_vectors, sub_system, synthesize_with_residual_modes, ComponentBasis,
 };
 use crate::eigen::{mode_cache, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
@@ -199,19 +199,13 @@ pub fn wheelset_equations(built: &StabilityModel, system: &SystemMatrices) -> Ve
 
 /// Errors when anything but the contact springs joins wheelset and track.
 fn check_uncoupled(free: &SystemMatrices, in_wheelset: &[bool]) -> Result<(), String> {
-    for a in [&free.stiffness, &free.mass, &free.damping] {
-        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        for j in 0..a.ncols() {
-            for p in col_ptr[j]..col_ptr[j + 1] {
-                if values[p] != 0.0 && in_wheelset[row_idx[p]] != in_wheelset[j] {
-                    return Err(
-                        "the wheelset and the track are joined by more than the contact springs: use solver.real_modes = \"lanczos\"".into(),
-                    );
-                }
-            }
-        }
+    let matrices = [&free.stiffness, &free.mass, &free.damping];
+    match coupling_across(&matrices, |e| Some(usize::from(in_wheelset[e]))) {
+        Some(_) => Err(
+            "the wheelset and the track are joined by more than the contact springs: use solver.real_modes = \"lanczos\"".into(),
+        ),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The loads whose residual flexibility the basis carries: unit loads along x, y and z at the

@@ -27,9 +27,6 @@ pub fn cut_positions_m(built: &StabilityModel, bays: usize) -> Vec<f64> {
         .windows(2)
         .map(|w| (0.5 * (w[0] + w[1]), w[0], w[1]))
         .collect();
-    let nearest = |values: &mut dyn Iterator<Item = f64>, x: f64| {
-        values.min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
-    };
     let mut cuts = Vec::new();
     for j in 0.. {
         let target = (j as f64 + 0.5) * bays * spacing;
@@ -46,9 +43,11 @@ pub fn cut_positions_m(built: &StabilityModel, bays: usize) -> Vec<f64> {
             if (mid - target).abs() > 0.5 * spacing || mid.abs() < 0.5 * spacing {
                 continue;
             }
-            if let Some(x) =
-                nearest(&mut stations.iter().copied(), mid).filter(|x| *x > a && *x < b)
-            {
+            let station = stations
+                .iter()
+                .copied()
+                .min_by(|x, y| (x - mid).abs().total_cmp(&(y - mid).abs()));
+            if let Some(x) = station.filter(|x| *x > a && *x < b) {
                 cuts.push(x);
             }
         }
