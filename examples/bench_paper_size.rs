@@ -184,6 +184,7 @@ fn main() {
         &interior,
         o.residual_depth,
         false,
+        &[],
         &mut |p| {
             eprintln!(
                 "  substructure {} / {}: {} equations, {} fixed-interface modes{}, {:.0} s, peak {:.0} MiB",

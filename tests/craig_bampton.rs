@@ -43,7 +43,16 @@ fn check(
         max_frequency_hz: 1.5 * band_hz,
         ..Default::default()
     };
-    let cb = CraigBampton::new(&track, &substructure, &interior, depth, true, &mut |_| {}).unwrap();
+    let cb = CraigBampton::new(
+        &track,
+        &substructure,
+        &interior,
+        depth,
+        true,
+        &[],
+        &mut |_| {},
+    )
+    .unwrap();
     let reduced = cb.reduced_modes(&band, &mut |_| {}).unwrap();
     // Relative errors, floored at 1e−6 of the band's eigenvalue for the zero modes.
     let errors: Vec<f64> = reduced

@@ -26,6 +26,7 @@
 //! paper has 1e6 equations and 2 231 modes to 2.25 kHz; cut every few metres it becomes
 //! substructures of about 1e5 equations and an interface of a few hundred equations per cut.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use faer::sparse::{SparseColMat, Triplet};
@@ -38,7 +39,7 @@ use super::real_modes::{
     SturmCheck,
 };
 use super::sparse_ops::{dot, symmetric_matmat};
-use super::synthesis::{coupling_across, sub_system};
+use super::synthesis::{coupling_across, restrict, sub_system};
 use super::EigenError;
 use crate::fe::{DofMap, NodeKind, SystemMatrices};
 
@@ -69,6 +70,10 @@ pub struct Substructure {
     condensed_stiffness: Mat<f64>,
     /// Ψᵀ M_IB + M_BI Ψ + Ψᵀ M_II Ψ on its interface equations.
     condensed_mass: Mat<f64>,
+    /// Per extra matrix A of [`CraigBampton::new`]: RᵀA_II R + RᵀA_IB E + EᵀA_BI R on its
+    /// coordinates [η, ξ, u_B] (R = [Φ, X, Ψ], E the unit columns of its interface
+    /// equations); A_BB is left to the caller. Shared by the substructures that re-use it.
+    extra_blocks: Arc<Vec<Mat<f64>>>,
 }
 
 /// Progress of a reduction, reported after each substructure.
@@ -120,7 +125,9 @@ impl CraigBampton {
     /// join each substructure's modes (0 for the classical reduction). Errors when two
     /// substructures' interiors are coupled directly. Without `keep_shapes` the substructures'
     /// modes, residual vectors and constraint modes are dropped once reduced (the reduced
-    /// problem alone, for models whose shapes do not fit in memory). `progress` hears each
+    /// problem alone, for models whose shapes do not fit in memory). The symmetric `extras`
+    /// (of the component's size: a damping matrix, the mass of a part) are projected on each
+    /// substructure's coordinates as well ([`Self::project_extra`]). `progress` hears each
     /// finished substructure.
     pub fn new(
         system: &SystemMatrices,
@@ -128,6 +135,7 @@ impl CraigBampton {
         settings: &RealModeSettings,
         residual_depth: usize,
         keep_shapes: bool,
+        extras: &[&SparseColMat<usize, f64>],
         progress: &mut dyn FnMut(SubstructureProgress),
     ) -> Result<CraigBampton, EigenError> {
         let n = system.size();
@@ -135,6 +143,13 @@ impl CraigBampton {
             return Err(EigenError::Input(
                 "one substructure entry per equation is needed".into(),
             ));
+        }
+        if let Some(a) = extras.iter().find(|a| a.nrows() != n || a.ncols() != n) {
+            return Err(EigenError::Input(format!(
+                "an extra matrix is {} × {}, the component has {n} equations",
+                a.nrows(),
+                a.ncols()
+            )));
         }
         if let Some((i, j)) =
             coupling_across(&[&system.stiffness, &system.mass], |e| substructure[e])
@@ -169,7 +184,14 @@ impl CraigBampton {
             let interior = sub_system(system, &keep);
             let (touched, columns) =
                 interface_columns(system, &equations, &interface_position, s, substructure);
-            let reduced = match templates.iter().find(|t| t.matches(&interior, &columns)) {
+            let extra_parts = extras
+                .iter()
+                .map(|a| extra_part(a, &equations, &touched, &interface, &interface_position))
+                .collect::<Result<Vec<ExtraPart>, EigenError>>()?;
+            let reduced = match templates
+                .iter()
+                .find(|t| t.matches(&interior, &columns, &extra_parts))
+            {
                 Some(t) => Substructure {
                     equations,
                     interface: touched,
@@ -184,6 +206,7 @@ impl CraigBampton {
                         m_ib,
                         settings,
                         residual_depth,
+                        &extra_parts,
                         &mut seconds,
                     )?;
                     if !keep_shapes {
@@ -196,6 +219,7 @@ impl CraigBampton {
                         stiffness: interior.stiffness,
                         mass: interior.mass,
                         columns,
+                        extras: extra_parts,
                     });
                     Substructure {
                         equations,
@@ -300,6 +324,38 @@ impl CraigBampton {
     }
 }
 
+impl CraigBampton {
+    /// Qᵀ A_r Q for the extra matrix `index` of [`Self::new`] without its interface–interface
+    /// part A_BB (the caller's): Σ_s Q_sᵀ G_s Q_s, with G_s the substructure's block and Q_s
+    /// the rows of `q` (reduced coordinates × columns) at its coordinates and interface
+    /// equations.
+    pub fn project_extra(&self, index: usize, q: MatRef<'_, f64>) -> Result<Mat<f64>, EigenError> {
+        if q.nrows() != self.size() {
+            return Err(EigenError::Input(format!(
+                "{} rows given for {} reduced coordinates",
+                q.nrows(),
+                self.size()
+            )));
+        }
+        let interface_offset = self.size() - self.interface.len();
+        let mut out = Mat::<f64>::zeros(q.ncols(), q.ncols());
+        let mut offset = 0;
+        for s in &self.substructures {
+            let block = s.extra_blocks.get(index).ok_or_else(|| {
+                EigenError::Input(format!("no extra matrix {index} was projected"))
+            })?;
+            let v = s.coordinates();
+            let rows: Vec<usize> = (offset..offset + v)
+                .chain(s.interface.iter().map(|&p| interface_offset + p))
+                .collect();
+            let q_s = Mat::<f64>::from_fn(rows.len(), q.ncols(), |i, c| q[(rows[i], c)]);
+            out += q_s.transpose() * (block * &q_s);
+            offset += v;
+        }
+        Ok(out)
+    }
+}
+
 /// The reduction of one substructure from its interior matrices and its interface columns
 /// K_IB, M_IB; `equations` and `interface` are left empty for the caller.
 fn reduce(
@@ -308,6 +364,7 @@ fn reduce(
     m_ib: Mat<f64>,
     settings: &RealModeSettings,
     residual_depth: usize,
+    extras: &[ExtraPart],
     seconds: &mut [f64; 3],
 ) -> Result<Substructure, EigenError> {
     let t = Instant::now();
@@ -361,6 +418,8 @@ fn reduce(
     let coupling = on_basis(&inertia_load);
     drop(inertia_load);
     let residual_stiffness = on_basis(&symmetric_matmat(&interior.stiffness, residual.as_ref()));
+    let basis = [modes.shapes.as_ref(), residual.as_ref(), psi.as_ref()];
+    let extra_blocks = Arc::new(extras.iter().map(|e| e.block(basis)).collect());
     seconds[2] += t.elapsed().as_secs_f64();
     Ok(Substructure {
         equations: Vec::new(),
@@ -374,6 +433,7 @@ fn reduce(
         coupling,
         condensed_stiffness,
         condensed_mass,
+        extra_blocks,
     })
 }
 
@@ -457,6 +517,7 @@ struct Template {
     stiffness: SparseColMat<usize, f64>,
     mass: SparseColMat<usize, f64>,
     columns: InterfaceColumns,
+    extras: Vec<ExtraPart>,
 }
 
 /// Entries of a re-used substructure's matrices may differ from its template's by this much
@@ -464,18 +525,17 @@ struct Template {
 const TEMPLATE_TOLERANCE: f64 = 1e-10;
 
 impl Template {
-    /// Whether `interior` and `columns` equal the template's: same patterns, every entry
-    /// within [`TEMPLATE_TOLERANCE`] of the largest.
-    fn matches(&self, interior: &SystemMatrices, columns: &InterfaceColumns) -> bool {
+    /// Whether `interior`, `columns` and the extra matrices' parts equal the template's: same
+    /// patterns, every entry within [`TEMPLATE_TOLERANCE`] of the largest.
+    fn matches(
+        &self,
+        interior: &SystemMatrices,
+        columns: &InterfaceColumns,
+        extras: &[ExtraPart],
+    ) -> bool {
         let same_matrix = |a: &SparseColMat<usize, f64>, b: &SparseColMat<usize, f64>| {
             let scale = a.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            a.nrows() == b.nrows()
-                && a.symbolic().col_ptr() == b.symbolic().col_ptr()
-                && a.symbolic().row_idx() == b.symbolic().row_idx()
-                && a.val()
-                    .iter()
-                    .zip(b.val())
-                    .all(|(x, y)| (x - y).abs() <= TEMPLATE_TOLERANCE * scale)
+            same_pattern_and_values(a, b, scale)
         };
         let same_columns = || {
             let entries = || self.columns.iter().flatten();
@@ -494,7 +554,143 @@ impl Template {
         same_matrix(&self.stiffness, &interior.stiffness)
             && same_matrix(&self.mass, &interior.mass)
             && same_columns()
+            && self.extras.len() == extras.len()
+            && self.extras.iter().zip(extras).all(|(a, b)| a.matches(b))
     }
+}
+
+/// An extra matrix's part on one substructure: A_II, and A_IB as (interior row, value) per
+/// interface equation the substructure touches (in the order of its `interface`).
+#[derive(Debug)]
+struct ExtraPart {
+    interior: SparseColMat<usize, f64>,
+    columns: Vec<Vec<(usize, f64)>>,
+}
+
+/// The part of `a` on the substructure of interior `equations` touching the interface
+/// positions `touched`; an error when `a` joins the substructure to an interface equation
+/// that its stiffness and mass do not.
+fn extra_part(
+    a: &SparseColMat<usize, f64>,
+    equations: &[usize],
+    touched: &[usize],
+    interface: &[usize],
+    interface_position: &[usize],
+) -> Result<ExtraPart, EigenError> {
+    let mut local = vec![None; a.nrows()];
+    for (i, &e) in equations.iter().enumerate() {
+        local[e] = Some(i);
+    }
+    let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    let column = |j: usize| -> Vec<(usize, f64)> {
+        (col_ptr[j]..col_ptr[j + 1])
+            .filter(|&p| values[p] != 0.0)
+            .filter_map(|p| local[row_idx[p]].map(|i| (i, values[p])))
+            .collect()
+    };
+    if let Some(&j) = interface
+        .iter()
+        .find(|&&j| touched.binary_search(&interface_position[j]).is_err() && !column(j).is_empty())
+    {
+        return Err(EigenError::Input(format!(
+            "an extra matrix joins a substructure to interface equation {j}, which its stiffness and mass do not"
+        )));
+    }
+    Ok(ExtraPart {
+        interior: restrict(a, &local, equations.len()),
+        columns: touched.iter().map(|&p| column(interface[p])).collect(),
+    })
+}
+
+impl ExtraPart {
+    /// RᵀA_II R + RᵀA_IB E + EᵀA_BI R for R = [Φ, X, Ψ] (`basis`), E the unit columns of the
+    /// interface equations (the last |B_s| coordinates), formed on the rows where A has
+    /// entries only (a damping matrix touches a few hundred of a substructure's equations).
+    fn block(&self, basis: [MatRef<'_, f64>; 3]) -> Mat<f64> {
+        let n = self.interior.nrows();
+        let a = &self.interior;
+        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        let mut used = vec![false; n];
+        for j in 0..n {
+            for p in col_ptr[j]..col_ptr[j + 1] {
+                if values[p] != 0.0 {
+                    used[row_idx[p]] = true;
+                    used[j] = true;
+                }
+            }
+        }
+        for &(i, _) in self.columns.iter().flatten() {
+            used[i] = true;
+        }
+        let rows: Vec<usize> = (0..n).filter(|&i| used[i]).collect();
+        let mut local = vec![None; n];
+        for (k, &i) in rows.iter().enumerate() {
+            local[i] = Some(k);
+        }
+        let width: usize = basis.iter().map(|b| b.ncols()).sum();
+        let mut r_s = Mat::<f64>::zeros(rows.len(), width);
+        let mut first = 0;
+        for part in basis {
+            for k in 0..part.ncols() {
+                for (i, &row) in rows.iter().enumerate() {
+                    r_s[(i, first + k)] = part[(row, k)];
+                }
+            }
+            first += part.ncols();
+        }
+        let a_ss = restrict(a, &local, rows.len());
+        let mut g =
+            tall_transpose_times(r_s.as_ref(), symmetric_matmat(&a_ss, r_s.as_ref()).as_ref());
+        let b = self.columns.len();
+        let mut a_sb = Mat::<f64>::zeros(rows.len(), b);
+        for (c, entries) in self.columns.iter().enumerate() {
+            for &(i, v) in entries {
+                a_sb[(local[i].expect("a used row"), c)] += v;
+            }
+        }
+        let cross = tall_transpose_times(r_s.as_ref(), a_sb.as_ref());
+        let v = width - b;
+        for k in 0..b {
+            for i in 0..width {
+                g[(i, v + k)] += cross[(i, k)];
+                g[(v + k, i)] += cross[(i, k)];
+            }
+        }
+        g
+    }
+
+    /// Whether `other` has the same pattern and entries within [`TEMPLATE_TOLERANCE`].
+    fn matches(&self, other: &ExtraPart) -> bool {
+        let scale = self
+            .interior
+            .val()
+            .iter()
+            .chain(self.columns.iter().flatten().map(|e| &e.1))
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        same_pattern_and_values(&self.interior, &other.interior, scale)
+            && self.columns.len() == other.columns.len()
+            && self.columns.iter().zip(&other.columns).all(|(a, b)| {
+                a.len() == b.len()
+                    && a.iter()
+                        .zip(b)
+                        .all(|(x, y)| x.0 == y.0 && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * scale)
+            })
+    }
+}
+
+/// Whether `a` and `b` have one pattern and entries within [`TEMPLATE_TOLERANCE`] × `scale`.
+fn same_pattern_and_values(
+    a: &SparseColMat<usize, f64>,
+    b: &SparseColMat<usize, f64>,
+    scale: f64,
+) -> bool {
+    a.nrows() == b.nrows()
+        && a.symbolic().col_ptr() == b.symbolic().col_ptr()
+        && a.symbolic().row_idx() == b.symbolic().row_idx()
+        && a.val()
+            .iter()
+            .zip(b.val())
+            .all(|(x, y)| (x - y).abs() <= TEMPLATE_TOLERANCE * scale)
 }
 
 /// The rows of `top` above those of `bottom`.
@@ -759,7 +955,7 @@ fn reduced_system(
 }
 
 /// A numbering of `size` equations as pseudo-nodes of three, the surplus of the last fixed.
-fn pseudo_dofs(size: usize) -> DofMap {
+pub fn pseudo_dofs(size: usize) -> DofMap {
     let nodes = size.div_ceil(3);
     let fixed: Vec<usize> = (size..3 * nodes).collect();
     DofMap::new(&vec![NodeKind::Solid; nodes], &fixed)

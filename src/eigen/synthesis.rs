@@ -83,7 +83,7 @@ pub fn coupling_across(
 
 /// Rows and columns of `a` with a local number; the map is monotone, so row indices stay
 /// sorted and two matrices of one pattern keep one pattern.
-fn restrict(
+pub(super) fn restrict(
     a: &SparseColMat<usize, f64>,
     local: &[Option<usize>],
     count: usize,

@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+use faer::sparse::SparseColMat;
 use faer::{c64, Mat};
 use serde::Serialize;
 
@@ -18,13 +19,14 @@ use super::model::{
 };
 use super::operating_point::{OperatingPoint, WheelInput};
 use super::shares::{component_energies, component_mass_matrices, mode_report, share_groups};
+use super::substructured::{substructured_modes, SubstructureSummary, SubstructuredModel};
 use super::synthesis::{
     contact_loads, synthesized_modes, SynthesisSummary, NODE_RESIDUAL_MODE_DEPTH,
     RESIDUAL_MODE_DEPTH,
 };
 use crate::eigen::complex_modes::{damping_ratio, normalised};
 use crate::eigen::residual_modes::ResidualModes;
-use crate::eigen::sparse_ops::matmat;
+use crate::eigen::sparse_ops::{matmat, symmetric_matmat};
 use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
@@ -97,6 +99,8 @@ pub struct SolveSummary {
     pub real_mode_method: RealModeMethod,
     /// The component mode synthesis, when used.
     pub synthesis: Option<SynthesisSummary>,
+    /// The track's substructuring, when used.
+    pub substructures: Option<SubstructureSummary>,
     /// Wall-clock seconds: build, assembly, real modes, complex modes.
     pub seconds: BTreeMap<String, f64>,
 }
@@ -171,10 +175,14 @@ pub struct PreparedAnalysis {
     config: StabilityConfig,
     built: StabilityModel,
     system: SystemMatrices,
+    /// The model with its track substructured, when `real_modes = "substructured"`: `basis`
+    /// is then given on its reduced equations.
+    substructured: Option<Box<SubstructuredModel>>,
     /// What the reports say of the real-mode solve (its shapes are the first columns of
     /// `basis`).
     real: RealModeStats,
-    /// Φ = [real modes, residual modes of the contact loads].
+    /// Φ = [real modes, residual modes of the contact loads] (rows: the assembled model's
+    /// equations, or the substructured model's).
     basis: Mat<f64>,
     /// Residual modes in `basis` (its last columns).
     residual_modes: usize,
@@ -225,11 +233,18 @@ impl PreparedAnalysis {
         let system = built.model.assemble().map_err(|e| e.to_string())?;
         seconds.insert("assembly".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
+        let mut substructured = None;
         let (real, residual, synthesis) = match config.solver.real_modes {
             RealModeMethod::ComponentSynthesis => {
                 let (real, residual, summary) =
                     synthesized_modes(&built, &system, config, progress)?;
                 (real, residual, Some(summary))
+            }
+            RealModeMethod::Substructured => {
+                let (model, real, residual) =
+                    substructured_modes(&built, &system, config, progress)?;
+                substructured = Some(Box::new(model));
+                (real, residual, None)
             }
             RealModeMethod::Lanczos => {
                 let settings = RealModeSettings {
@@ -259,7 +274,8 @@ impl PreparedAnalysis {
         seconds.insert("real_modes".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
         let (modes, residual_modes) = (real.len(), residual.len());
-        let basis = Mat::<f64>::from_fn(system.size(), modes + residual_modes, |i, k| {
+        let basis_system = substructured.as_ref().map_or(&system, |s| &s.reduced);
+        let basis = Mat::<f64>::from_fn(basis_system.size(), modes + residual_modes, |i, k| {
             if k < modes {
                 real.shapes[(i, k)]
             } else {
@@ -270,7 +286,23 @@ impl PreparedAnalysis {
         let real_stats = RealModeStats::of(&real);
         drop((real, residual));
         let phi = &basis;
-        let mass_phi = matmat(&system.mass, phi);
+        // The substructured model's K and M have dense blocks, which make the column-by-column
+        // product memory-bound (5 min at 1e6 DOF): its products with Φ take the blocked
+        // gather form, which reads each entry once per block of columns. The assembled
+        // model keeps the column products its verification was measured with (the complex
+        // residual of the ill-conditioned 84.5 Hz cluster moves with their round-off).
+        let project_on = |a: &SparseColMat<usize, f64>| match &substructured {
+            Some(_) => phi.transpose() * symmetric_matmat(a, phi.as_ref()),
+            None => project(a, phi),
+        };
+        let mass_phi = match &substructured {
+            Some(_) => symmetric_matmat(&basis_system.mass, phi.as_ref()),
+            None => matmat(&basis_system.mass, phi),
+        };
+        let rows = BasisRows {
+            system: &system,
+            substructured: substructured.as_deref(),
+        };
         let normals = (0..2)
             .map(|j| {
                 let coupling = &built.model.friction_couplings[j];
@@ -279,9 +311,13 @@ impl PreparedAnalysis {
                     coupling.normal_b.as_ref(),
                     coupling.normal,
                 );
-                project_functional(&system, phi, &g)
+                rows.project(phi, &g)
             })
-            .collect();
+            .collect::<Result<Vec<_>, String>>()?;
+        let damping = match &substructured {
+            Some(s) => s.damping(phi)?,
+            None => project(&system.damping, phi),
+        };
         let reduced = ReducedSystem {
             normal_stiffness: built
                 .contacts
@@ -289,12 +325,14 @@ impl PreparedAnalysis {
                 .map(|c| c.normal_stiffness_n_per_m)
                 .collect(),
             mass: phi.transpose() * &mass_phi,
-            damping: project(&system.damping, phi),
-            stiffness: project(&system.stiffness, phi),
+            damping,
+            stiffness: project_on(&basis_system.stiffness),
             normals,
         };
-        let groups = share_groups(&built, &system);
-        let component_mass = component_mass_matrices(phi, &mass_phi, &groups);
+        let component_mass = match &substructured {
+            Some(s) => s.component_masses(phi, &mass_phi)?,
+            None => component_mass_matrices(phi, &mass_phi, &share_groups(&built, &system)),
+        };
         seconds.insert("projection".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
         let complex = ComplexSolver::new(reduced, config.solver.complex_modes);
@@ -306,6 +344,7 @@ impl PreparedAnalysis {
             config: config.clone(),
             built,
             system,
+            substructured,
             real: real_stats,
             basis,
             residual_modes,
@@ -444,10 +483,10 @@ impl PreparedAnalysis {
                     let (wheel, rail) = (&points.wheel, Some(&points.rail));
                     let g = relative_along(wheel, rail, contact.normal);
                     let h = relative_along(wheel, rail, contact.creep_direction);
-                    (h, Some(project_functional(&self.system, phi, &g)))
+                    (h, Some(self.rows().project(phi, &g)?))
                 }
             };
-            forces.push(project_functional(&self.system, phi, &h));
+            forces.push(self.rows().project(phi, &h)?);
             moved_normals.push(normal);
         }
         let terms: Vec<ContactTerm> = forces
@@ -489,16 +528,24 @@ impl PreparedAnalysis {
                 mode_report(m, energy, op.speed_mps, threshold)
             })
             .collect();
-        let unstable_shapes = modes
+        let unstable_shapes: Vec<(usize, Vec<c64>)> = modes
             .iter()
             .zip(&complex.modes)
             .enumerate()
             .filter(|(_, (m, _))| m.unstable && scope == ShareScope::AllModes)
             .filter_map(|(i, (_, band_mode))| {
                 let q = band_mode.coordinates.as_deref()?;
-                Some((i, physical_shape(phi, q)))
+                let shape = match &self.substructured {
+                    Some(s) => s.physical_shape(phi, q)?,
+                    None => physical_shape(phi, q),
+                };
+                Some((i, shape))
             })
             .collect();
+        let shapes_missing = self.substructured.is_some()
+            && scope == ShareScope::AllModes
+            && modes.iter().any(|m| m.unstable)
+            && unstable_shapes.is_empty();
         let mut seconds = self.seconds.clone();
         seconds.insert("complex_modes".to_string(), t.elapsed().as_secs_f64());
         let least = modes
@@ -512,6 +559,11 @@ impl PreparedAnalysis {
         if self.residual_modes == 0 && springs_changed {
             warnings.push(
                 "the normal forces differ from the prepared model's and its basis has no residual modes: the changed contact springs miss their static flexibility; prepare the analysis at these forces".to_string(),
+            );
+        }
+        if shapes_missing {
+            warnings.push(
+                "no mode shapes: the substructures' shapes were not kept (solver.substructures.keep_shapes = false)".to_string(),
             );
         }
         warnings.extend(complex.warnings.iter().cloned());
@@ -535,6 +587,7 @@ impl PreparedAnalysis {
             complex_solver: complex.solver.clone(),
             real_mode_method: self.config.solver.real_modes,
             synthesis: self.synthesis.clone(),
+            substructures: self.substructured.as_ref().map(|s| s.summary.clone()),
             seconds,
         };
         Ok(StabilityReport {
@@ -564,6 +617,14 @@ impl PreparedAnalysis {
         self.config.solver.complex_modes = method;
         self.complex = self.complex.with_method(method);
         self
+    }
+
+    /// Where the basis rows of the assembled model's equations are.
+    fn rows(&self) -> BasisRows<'_> {
+        BasisRows {
+            system: &self.system,
+            substructured: self.substructured.as_deref(),
+        }
     }
 
     /// The assembled system (for VTK output and checks).
@@ -608,17 +669,36 @@ fn real_mode_warnings(real: &RealModes, config: &StabilityConfig) -> Vec<String>
 /// Residual of a real mode in the reporting band above which the report warns.
 const SYNTHESIS_RESIDUAL_WARNING: f64 = 1e-3;
 
-/// Φᵀ v for a functional v given over all-DOF indices (fixed DOFs drop out).
-fn project_functional(system: &SystemMatrices, phi: &Mat<f64>, v: &DofCombination) -> Vec<f64> {
-    let mut out = vec![0.0; phi.ncols()];
-    for &(dof, w) in v {
-        if let Some(eq) = system.dofs.equation(dof) {
+/// The basis row of each equation of the assembled model: the equation itself, or its row in
+/// the substructured model (where only the kept equations have one).
+struct BasisRows<'a> {
+    system: &'a SystemMatrices,
+    substructured: Option<&'a SubstructuredModel>,
+}
+
+impl BasisRows<'_> {
+    /// Φᵀ v for a functional v given over all-DOF indices (fixed DOFs drop out); an error when
+    /// v touches an equation inside a substructure.
+    fn project(&self, phi: &Mat<f64>, v: &DofCombination) -> Result<Vec<f64>, String> {
+        let mut out = vec![0.0; phi.ncols()];
+        for &(dof, w) in v {
+            let Some(eq) = self.system.dofs.equation(dof) else {
+                continue;
+            };
+            let row = match self.substructured {
+                Some(s) => s.row(eq).ok_or_else(|| {
+                    format!(
+                        "a contact functional touches equation {eq} inside a track substructure"
+                    )
+                })?,
+                None => eq,
+            };
             for (k, o) in out.iter_mut().enumerate() {
-                *o += w * phi[(eq, k)];
+                *o += w * phi[(row, k)];
             }
         }
+        Ok(out)
     }
-    out
 }
 
 /// The physical shape Φ q, scaled so its largest component is 1.

@@ -55,8 +55,11 @@ pub struct SolverSettings {
     /// How the real modes of the coupled model are found.
     pub real_modes: RealModeMethod,
     /// Component mode synthesis keeps each component's modes up to this multiple of
-    /// `f_extract_hz` (≥ 1).
+    /// `f_extract_hz` (≥ 1); the substructured track keeps its substructures' fixed-interface
+    /// modes up to it.
     pub component_cutoff_factor: f64,
+    /// The track's substructures, for `real_modes = "substructured"`.
+    pub substructures: SubstructureSettings,
     /// Keep component modes in the disk cache (`$CORRUGATION_CACHE_DIR`, else
     /// `~/.cache/corrugation`); cached modes are re-verified before use.
     pub component_cache: bool,
@@ -87,6 +90,38 @@ pub enum RealModeMethod {
     ComponentSynthesis,
     /// Shift-invert Lanczos on the whole coupled model: the reference.
     Lanczos,
+    /// The track cut into substructures of a few sleeper bays and reduced by Craig–Bampton
+    /// (fixed-interface modes, the cuts' and the contacts' nodes kept whole, residual vectors
+    /// of the interface loads); Lanczos on the wheelset and the reduced track together. For
+    /// models whose track modes do not fit in memory (the paper-size solid track).
+    Substructured,
+}
+
+/// How `real_modes = "substructured"` cuts and reduces the track.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SubstructureSettings {
+    /// Sleeper bays per substructure (≥ 1): cuts through both rails at mid-span every
+    /// `bays` bays, symmetric about the wheelset.
+    pub bays: usize,
+    /// Krylov blocks (0–4) of residual vectors of the interface loads per substructure: 0 is
+    /// the classical Craig–Bampton reduction, 2 brings the solid test track to 4e−12 in the
+    /// eigenvalues (docs/numerics.md).
+    pub residual_depth: usize,
+    /// Keep the substructures' shapes, so that physical mode shapes (VTK) can be formed;
+    /// without, only the reduced problem is kept (the paper-size track's shapes need
+    /// ≈ 10 GB) and reports carry no mode shapes.
+    pub keep_shapes: bool,
+}
+
+impl Default for SubstructureSettings {
+    fn default() -> Self {
+        SubstructureSettings {
+            bays: 10,
+            residual_depth: 2,
+            keep_shapes: true,
+        }
+    }
 }
 
 impl Default for SolverSettings {
@@ -98,6 +133,7 @@ impl Default for SolverSettings {
             unstable_below: -1e-6,
             real_modes: RealModeMethod::ComponentSynthesis,
             component_cutoff_factor: 1.5,
+            substructures: SubstructureSettings::default(),
             component_cache: true,
             complex_modes: ComplexModeMethod::LowRankUpdate,
             lanczos: RealModeSettings::default(),
@@ -181,6 +217,13 @@ impl StabilityConfig {
             return Err(format!(
                 "component_cutoff_factor must be ≥ 1, got {}",
                 s.component_cutoff_factor
+            ));
+        }
+        let sub = &s.substructures;
+        if sub.bays == 0 || sub.residual_depth > 4 {
+            return Err(format!(
+                "solver.substructures needs bays ≥ 1 and residual_depth 0–4, got {} and {}",
+                sub.bays, sub.residual_depth
             ));
         }
         self.track.validate()

@@ -14,6 +14,7 @@ pub mod model;
 pub mod operating_point;
 pub mod plot;
 pub mod shares;
+pub mod substructured;
 pub mod synthesis;
 pub mod track_substructures;
 pub mod vtk;
