@@ -70,11 +70,17 @@ fn differences(a: &StabilityReport, b: &StabilityReport) -> [f64; 5] {
     worst
 }
 
-#[test]
-fn substructured_track_matches_the_whole_model_lanczos() {
+/// Analyses the Fig. 4 point on the `fidelity` model by the whole model's Lanczos and
+/// substructured, checks the counts, and the worst differences (in the order of
+/// [`differences`]: f, ξ of the lightly damped and of the other modes, the lightly damped
+/// modes' shares) against `tolerances`; returns the substructured analysis and both reports.
+fn compare_with_lanczos(
+    fidelity: &str,
+    tolerances: [f64; 4],
+) -> (PreparedAnalysis, StabilityReport, StabilityReport) {
     let op = OperatingPoint::paper_fig4();
-    let (_, lanczos) = analyse(&config(RealModeMethod::Lanczos, "beam", 2), &op);
-    let (prepared, sub) = analyse(&config(RealModeMethod::Substructured, "beam", 2), &op);
+    let (_, lanczos) = analyse(&config(RealModeMethod::Lanczos, fidelity, 2), &op);
+    let (prepared, sub) = analyse(&config(RealModeMethod::Substructured, fidelity, 2), &op);
     let summary = sub
         .solve
         .substructures
@@ -87,24 +93,33 @@ fn substructured_track_matches_the_whole_model_lanczos() {
     assert_eq!(sub.solve.real_modes, lanczos.solve.real_modes);
     assert_eq!(sub.solve.sturm_count, lanczos.solve.sturm_count);
     assert_eq!(sub.n_unstable, lanczos.n_unstable);
-    let [f, xi_light, xi, share_light, share] = differences(&lanczos, &sub);
+    let worst = differences(&lanczos, &sub);
     println!(
-        "{} modes: worst relative f {f:.1e}; ξ {xi_light:.1e} (ξ < 0.05), {xi:.1e} (others); shares {share_light:.1e}, {share:.1e}; least ξ {:.7} vs {:.7}",
+        "{fidelity}: {} modes: worst relative f {:.1e}; ξ {:.1e} (ξ < 0.05), {:.1e} (others); shares {:.1e} (ξ < 0.05, not repeated), {:.1e} (others); least ξ {:.7} vs {:.7}",
         sub.modes.len(),
+        worst[0],
+        worst[1],
+        worst[2],
+        worst[3],
+        worst[4],
         lanczos.min_damping_ratio,
         sub.min_damping_ratio
     );
-    assert!(f < 1e-6, "frequencies differ by {f:.1e}");
-    assert!(xi_light < 1e-7, "lightly damped ξ differ by {xi_light:.1e}");
-    assert!(xi < 1e-5, "heavily damped ξ differ by {xi:.1e}");
+    let names = ["f", "lightly damped ξ", "other ξ", "lightly damped shares"];
+    for ((name, w), tolerance) in names.iter().zip(worst).zip(tolerances) {
+        assert!(w < tolerance, "{fidelity}: {name} differ by {w:.1e}");
+    }
     assert!(
-        share_light < 1e-6,
-        "energy shares differ by {share_light:.1e}"
+        worst[4] < 1e-2,
+        "repeated or heavily damped modes' shares differ by {:.1e}",
+        worst[4]
     );
-    assert!(
-        share < 1e-2,
-        "repeated or heavily damped modes' shares differ by {share:.1e}"
-    );
+    (prepared, lanczos, sub)
+}
+
+#[test]
+fn substructured_track_matches_the_whole_model_lanczos() {
+    let (prepared, lanczos, sub) = compare_with_lanczos("beam", [1e-6, 1e-7, 1e-5, 1e-6]);
     // The unstable modes' physical shapes: the same vector up to a complex factor.
     assert_eq!(sub.unstable_shapes.len(), lanczos.unstable_shapes.len());
     for ((i, a), (j, b)) in lanczos.unstable_shapes.iter().zip(&sub.unstable_shapes) {
@@ -120,38 +135,13 @@ fn substructured_track_matches_the_whole_model_lanczos() {
         println!("mode {i}: 1 − MAC {:.1e}", 1.0 - mac);
         assert!(1.0 - mac < 1e-8, "mode {i}: 1 − MAC {:.1e}", 1.0 - mac);
     }
-    assert!(prepared.reusable_for(&config(RealModeMethod::Substructured, "beam", 2), &op));
+    let config = config(RealModeMethod::Substructured, "beam", 2);
+    assert!(prepared.reusable_for(&config, &OperatingPoint::paper_fig4()));
 }
 
 #[test]
 fn substructured_solid_track_matches_the_whole_model_lanczos() {
-    let op = OperatingPoint::paper_fig4();
-    let (_, lanczos) = analyse(&config(RealModeMethod::Lanczos, "solid", 2), &op);
-    let (_, sub) = analyse(&config(RealModeMethod::Substructured, "solid", 2), &op);
-    let summary = sub
-        .solve
-        .substructures
-        .as_ref()
-        .expect("substructure summary");
-    println!("{}", serde_json::to_string(summary).unwrap());
-    assert!(summary.substructures >= 3);
-    assert_eq!(sub.solve.sturm_count, lanczos.solve.sturm_count);
-    assert_eq!(sub.solve.real_modes, lanczos.solve.real_modes);
-    assert_eq!(sub.n_unstable, lanczos.n_unstable);
-    let [f, xi_light, xi, share_light, _] = differences(&lanczos, &sub);
-    println!(
-        "{} modes: worst relative f {f:.1e}; ξ {xi_light:.1e} (ξ < 0.05), {xi:.1e} (others); shares {share_light:.1e}; least ξ {:.7} vs {:.7}",
-        sub.modes.len(),
-        lanczos.min_damping_ratio,
-        sub.min_damping_ratio
-    );
-    assert!(f < 1e-7, "frequencies differ by {f:.1e}");
-    assert!(xi_light < 1e-9, "lightly damped ξ differ by {xi_light:.1e}");
-    assert!(xi < 1e-7, "heavily damped ξ differ by {xi:.1e}");
-    assert!(
-        share_light < 1e-8,
-        "energy shares differ by {share_light:.1e}"
-    );
+    compare_with_lanczos("solid", [1e-7, 1e-9, 1e-7, 1e-8]);
 }
 
 #[test]

@@ -26,22 +26,27 @@
 //! paper has 1e6 equations and 2 231 modes to 2.25 kHz; cut every few metres it becomes
 //! substructures of about 1e5 equations and an interface of a few hundred equations per cut.
 
+mod interface;
+mod residual_vectors;
+
 use std::sync::Arc;
 use std::time::Instant;
 
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatRef};
 
-use super::dense::{generalized_symmetric, symmetric_eigen, tall_times_add, tall_transpose_times};
-use super::factor::{PencilAnalysis, ShiftedFactor};
+use super::dense::{generalized_symmetric, tall_times_add, tall_transpose_times};
+use super::factor::PencilAnalysis;
 use super::real_modes::{
     real_modes, real_modes_with_progress, relative_residual, Progress, RealModeSettings, RealModes,
     SturmCheck,
 };
 use super::sparse_ops::{dot, symmetric_matmat};
-use super::synthesis::{coupling_across, restrict, sub_system};
+use super::synthesis::{coupling_across, sub_system};
 use super::EigenError;
 use crate::fe::{DofMap, NodeKind, SystemMatrices};
+use interface::{dense_columns, extra_part, interface_columns, ExtraPart, Template};
+use residual_vectors::block_residual_vectors;
 
 /// One substructure's reduction.
 #[derive(Debug, Clone)]
@@ -509,190 +514,6 @@ fn dense_modes(system: &SystemMatrices, max_frequency_hz: f64) -> Result<RealMod
     })
 }
 
-/// A reduced substructure's matrices, to recognise a later one with the same matrices (the
-/// repeated bays of a uniform track: translates, equal to round-off), whose reduction is then
-/// re-used instead of recomputed.
-struct Template {
-    substructure: usize,
-    stiffness: SparseColMat<usize, f64>,
-    mass: SparseColMat<usize, f64>,
-    columns: InterfaceColumns,
-    extras: Vec<ExtraPart>,
-}
-
-/// Entries of a re-used substructure's matrices may differ from its template's by this much
-/// relative to the largest entry (round-off of translated coordinates is ~1e−13).
-const TEMPLATE_TOLERANCE: f64 = 1e-10;
-
-impl Template {
-    /// Whether `interior`, `columns` and the extra matrices' parts equal the template's: same
-    /// patterns, every entry within [`TEMPLATE_TOLERANCE`] of the largest.
-    fn matches(
-        &self,
-        interior: &SystemMatrices,
-        columns: &InterfaceColumns,
-        extras: &[ExtraPart],
-    ) -> bool {
-        let same_matrix = |a: &SparseColMat<usize, f64>, b: &SparseColMat<usize, f64>| {
-            let scale = a.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            same_pattern_and_values(a, b, scale)
-        };
-        let same_columns = || {
-            let entries = || self.columns.iter().flatten();
-            let k_scale = entries().fold(0.0f64, |m, e| m.max(e.1.abs()));
-            let m_scale = entries().fold(0.0f64, |m, e| m.max(e.2.abs()));
-            self.columns.len() == columns.len()
-                && self.columns.iter().zip(columns).all(|(a, b)| {
-                    a.len() == b.len()
-                        && a.iter().zip(b).all(|(x, y)| {
-                            x.0 == y.0
-                                && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * k_scale
-                                && (x.2 - y.2).abs() <= TEMPLATE_TOLERANCE * m_scale
-                        })
-                })
-        };
-        same_matrix(&self.stiffness, &interior.stiffness)
-            && same_matrix(&self.mass, &interior.mass)
-            && same_columns()
-            && self.extras.len() == extras.len()
-            && self.extras.iter().zip(extras).all(|(a, b)| a.matches(b))
-    }
-}
-
-/// An extra matrix's part on one substructure: A_II, and A_IB as (interior row, value) per
-/// interface equation the substructure touches (in the order of its `interface`).
-#[derive(Debug)]
-struct ExtraPart {
-    interior: SparseColMat<usize, f64>,
-    columns: Vec<Vec<(usize, f64)>>,
-}
-
-/// The part of `a` on the substructure of interior `equations` touching the interface
-/// positions `touched`; an error when `a` joins the substructure to an interface equation
-/// that its stiffness and mass do not.
-fn extra_part(
-    a: &SparseColMat<usize, f64>,
-    equations: &[usize],
-    touched: &[usize],
-    interface: &[usize],
-    interface_position: &[usize],
-) -> Result<ExtraPart, EigenError> {
-    let mut local = vec![None; a.nrows()];
-    for (i, &e) in equations.iter().enumerate() {
-        local[e] = Some(i);
-    }
-    let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-    let column = |j: usize| -> Vec<(usize, f64)> {
-        (col_ptr[j]..col_ptr[j + 1])
-            .filter(|&p| values[p] != 0.0)
-            .filter_map(|p| local[row_idx[p]].map(|i| (i, values[p])))
-            .collect()
-    };
-    if let Some(&j) = interface
-        .iter()
-        .find(|&&j| touched.binary_search(&interface_position[j]).is_err() && !column(j).is_empty())
-    {
-        return Err(EigenError::Input(format!(
-            "an extra matrix joins a substructure to interface equation {j}, which its stiffness and mass do not"
-        )));
-    }
-    Ok(ExtraPart {
-        interior: restrict(a, &local, equations.len()),
-        columns: touched.iter().map(|&p| column(interface[p])).collect(),
-    })
-}
-
-impl ExtraPart {
-    /// RᵀA_II R + RᵀA_IB E + EᵀA_BI R for R = [Φ, X, Ψ] (`basis`), E the unit columns of the
-    /// interface equations (the last |B_s| coordinates), formed on the rows where A has
-    /// entries only (a damping matrix touches a few hundred of a substructure's equations).
-    fn block(&self, basis: [MatRef<'_, f64>; 3]) -> Mat<f64> {
-        let n = self.interior.nrows();
-        let a = &self.interior;
-        let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        let mut used = vec![false; n];
-        for j in 0..n {
-            for p in col_ptr[j]..col_ptr[j + 1] {
-                if values[p] != 0.0 {
-                    used[row_idx[p]] = true;
-                    used[j] = true;
-                }
-            }
-        }
-        for &(i, _) in self.columns.iter().flatten() {
-            used[i] = true;
-        }
-        let rows: Vec<usize> = (0..n).filter(|&i| used[i]).collect();
-        let mut local = vec![None; n];
-        for (k, &i) in rows.iter().enumerate() {
-            local[i] = Some(k);
-        }
-        let width: usize = basis.iter().map(|b| b.ncols()).sum();
-        let mut r_s = Mat::<f64>::zeros(rows.len(), width);
-        let mut first = 0;
-        for part in basis {
-            for k in 0..part.ncols() {
-                for (i, &row) in rows.iter().enumerate() {
-                    r_s[(i, first + k)] = part[(row, k)];
-                }
-            }
-            first += part.ncols();
-        }
-        let a_ss = restrict(a, &local, rows.len());
-        let mut g =
-            tall_transpose_times(r_s.as_ref(), symmetric_matmat(&a_ss, r_s.as_ref()).as_ref());
-        let b = self.columns.len();
-        let mut a_sb = Mat::<f64>::zeros(rows.len(), b);
-        for (c, entries) in self.columns.iter().enumerate() {
-            for &(i, v) in entries {
-                a_sb[(local[i].expect("a used row"), c)] += v;
-            }
-        }
-        let cross = tall_transpose_times(r_s.as_ref(), a_sb.as_ref());
-        let v = width - b;
-        for k in 0..b {
-            for i in 0..width {
-                g[(i, v + k)] += cross[(i, k)];
-                g[(v + k, i)] += cross[(i, k)];
-            }
-        }
-        g
-    }
-
-    /// Whether `other` has the same pattern and entries within [`TEMPLATE_TOLERANCE`].
-    fn matches(&self, other: &ExtraPart) -> bool {
-        let scale = self
-            .interior
-            .val()
-            .iter()
-            .chain(self.columns.iter().flatten().map(|e| &e.1))
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        same_pattern_and_values(&self.interior, &other.interior, scale)
-            && self.columns.len() == other.columns.len()
-            && self.columns.iter().zip(&other.columns).all(|(a, b)| {
-                a.len() == b.len()
-                    && a.iter()
-                        .zip(b)
-                        .all(|(x, y)| x.0 == y.0 && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * scale)
-            })
-    }
-}
-
-/// Whether `a` and `b` have one pattern and entries within [`TEMPLATE_TOLERANCE`] × `scale`.
-fn same_pattern_and_values(
-    a: &SparseColMat<usize, f64>,
-    b: &SparseColMat<usize, f64>,
-    scale: f64,
-) -> bool {
-    a.nrows() == b.nrows()
-        && a.symbolic().col_ptr() == b.symbolic().col_ptr()
-        && a.symbolic().row_idx() == b.symbolic().row_idx()
-        && a.val()
-            .iter()
-            .zip(b.val())
-            .all(|(x, y)| (x - y).abs() <= TEMPLATE_TOLERANCE * scale)
-}
-
 /// The rows of `top` above those of `bottom`.
 fn stack(top: Mat<f64>, bottom: Mat<f64>) -> Mat<f64> {
     let split = top.nrows();
@@ -705,160 +526,9 @@ fn stack(top: Mat<f64>, bottom: Mat<f64>) -> Mat<f64> {
     })
 }
 
-/// Residual vectors of the loads F (columns) to `depth` Krylov blocks, as
-/// [`super::synthesis::residual_vectors`] but blocked for hundreds of loads:
-/// X₁ = K⁻¹F, X_{d+1} = K⁻¹ M X_d, each block M-orthogonalised twice against the modes Φ and
-/// the blocks before it (matrix products), then M-orthonormalised through the eigenvectors of
-/// its Gram matrix XᵀMX (twice), dropping the directions whose M-norm fell below 1e−12 of the
-/// unit-normalised column's (already spanned: [`RESIDUAL_DROP`]). Empty for depth 0.
-fn block_residual_vectors(
-    interior: &SystemMatrices,
-    factor: &ShiftedFactor<'_>,
-    modes: MatRef<'_, f64>,
-    loads: MatRef<'_, f64>,
-    depth: usize,
-) -> Mat<f64> {
-    let n = interior.size();
-    let mass_modes = symmetric_matmat(&interior.mass, modes);
-    let mut kept: Vec<(Mat<f64>, Mat<f64>)> = Vec::new();
-    for _ in 0..depth {
-        // The next block's right-hand side: the loads, then M times the last block.
-        let mut x = kept
-            .last()
-            .map_or_else(|| loads.to_owned(), |(_, mq)| mq.clone());
-        factor.solve_in_place(x.as_mut());
-        // Unit M-norm columns, so that the drop tolerance is relative.
-        let mx = symmetric_matmat(&interior.mass, x.as_ref());
-        for c in 0..x.ncols() {
-            let norm = x
-                .col(c)
-                .iter()
-                .zip(mx.col(c).iter())
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt();
-            if norm > 0.0 {
-                x.col_mut(c).iter_mut().for_each(|v| *v /= norm);
-            }
-        }
-        // Deflate twice and orthonormalise, dropping what deflation left below the threshold;
-        // then deflate the unit directions once more: one that kept its size is new, one that
-        // lost more than half of it was round-off magnified by its normalisation (a load
-        // already spanned, as when the modes fill a small substructure) and is dropped.
-        let mut mx = Mat::<f64>::zeros(n, 0);
-        for (passes, drop_below) in [(2, RESIDUAL_DROP), (1, 0.25)] {
-            for _pass in 0..passes {
-                let c = tall_transpose_times(mass_modes.as_ref(), x.as_ref());
-                tall_times_add(x.as_mut(), modes, c.as_ref(), -1.0);
-                for (q, mq) in &kept {
-                    let c = tall_transpose_times(mq.as_ref(), x.as_ref());
-                    tall_times_add(x.as_mut(), q.as_ref(), c.as_ref(), -1.0);
-                }
-            }
-            (x, mx) = gram_orthonormal(interior, x, drop_below);
-        }
-        if x.ncols() == 0 {
-            break;
-        }
-        kept.push((x, mx));
-    }
-    let total: usize = kept.iter().map(|(q, _)| q.ncols()).sum();
-    let mut residual = Mat::<f64>::zeros(n, total);
-    let mut column = 0;
-    for (q, _) in &kept {
-        residual.subcols_mut(column, q.ncols()).copy_from(q);
-        column += q.ncols();
-    }
-    residual
-}
-
-/// A residual direction is dropped when deflation left less than 1e−12 of its M-norm (the
-/// squared norm below this): round-off of the two Gram–Schmidt passes is ~1e−15, and the
-/// directions left at 1e−8…1e−12 still carry accuracy (dropping below 1e−8 took the solid
-/// test track's error with two blocks from 4e−12 to 4e−10).
-const RESIDUAL_DROP: f64 = 1e-24;
-
 /// Column `c` of `a` as a slice.
 fn column(a: &Mat<f64>, c: usize) -> &[f64] {
     a.col(c).try_as_col_major().expect("contiguous").as_slice()
-}
-
-/// Q = X U D^{-1/2} for the eigenpairs (D, U) of XᵀMX with D above `drop_below`, and MQ: an
-/// M-orthonormal basis of what X spans beyond that tolerance. With columns of unit M-norm before their
-/// deflation, D is the squared M-norm left of a unit combination, so the threshold is
-/// absolute — not relative to the block's largest remainder, which may itself be small when
-/// the block is nearly spanned (a relative threshold kept a round-off direction there, and
-/// the reduced M lost its definiteness).
-fn gram_orthonormal(
-    interior: &SystemMatrices,
-    x: Mat<f64>,
-    drop_below: f64,
-) -> (Mat<f64>, Mat<f64>) {
-    let mx = symmetric_matmat(&interior.mass, x.as_ref());
-    let g = tall_transpose_times(x.as_ref(), mx.as_ref());
-    let p = g.nrows();
-    let (values, vectors) = symmetric_eigen(nalgebra::DMatrix::from_fn(p, p, |i, j| {
-        0.5 * (g[(i, j)] + g[(j, i)])
-    }));
-    let keep: Vec<usize> = (0..p)
-        .filter(|&k| values[k] > drop_below && values[k] > 0.0)
-        .collect();
-    let transform = Mat::<f64>::from_fn(p, keep.len(), |i, c| {
-        vectors[(i, keep[c])] / values[keep[c]].sqrt()
-    });
-    let mut q = Mat::<f64>::zeros(x.nrows(), keep.len());
-    tall_times_add(q.as_mut(), x.as_ref(), transform.as_ref(), 1.0);
-    let mut mq = Mat::<f64>::zeros(x.nrows(), keep.len());
-    tall_times_add(mq.as_mut(), mx.as_ref(), transform.as_ref(), 1.0);
-    (q, mq)
-}
-
-/// Per interface column a substructure touches: (interior row, K entry, M entry).
-type InterfaceColumns = Vec<Vec<(usize, f64, f64)>>;
-
-/// The interface equations that substructure `s` touches (positions in the interface list)
-/// and its entries of K_IB, M_IB in those columns.
-fn interface_columns(
-    system: &SystemMatrices,
-    equations: &[usize],
-    interface_position: &[usize],
-    s: usize,
-    substructure: &[Option<usize>],
-) -> (Vec<usize>, InterfaceColumns) {
-    let mut local = vec![usize::MAX; system.size()];
-    for (i, &e) in equations.iter().enumerate() {
-        local[e] = i;
-    }
-    let (k, m) = (&system.stiffness, &system.mass);
-    let (col_ptr, row_idx) = (k.symbolic().col_ptr(), k.symbolic().row_idx());
-    let mut touched = Vec::new();
-    let mut columns = Vec::new();
-    for j in (0..system.size()).filter(|&j| substructure[j].is_none()) {
-        let entries: Vec<(usize, f64, f64)> = (col_ptr[j]..col_ptr[j + 1])
-            .filter(|&p| substructure[row_idx[p]] == Some(s))
-            .map(|p| (local[row_idx[p]], k.val()[p], m.val()[p]))
-            .filter(|&(_, kv, mv)| kv != 0.0 || mv != 0.0)
-            .collect();
-        if !entries.is_empty() {
-            touched.push(interface_position[j]);
-            columns.push(entries);
-        }
-    }
-    (touched, columns)
-}
-
-/// K_IB and M_IB as dense blocks (`rows` interior equations × the columns).
-fn dense_columns(rows: usize, columns: &InterfaceColumns) -> (Mat<f64>, Mat<f64>) {
-    let mut k_ib = Mat::<f64>::zeros(rows, columns.len());
-    let mut m_ib = Mat::<f64>::zeros(rows, columns.len());
-    for (c, entries) in columns.iter().enumerate() {
-        for &(i, kv, mv) in entries {
-            k_ib[(i, c)] = kv;
-            m_ib[(i, c)] = mv;
-        }
-    }
-    (k_ib, m_ib)
 }
 
 /// The reduced K_r and M_r, one pattern, from each substructure's blocks.
