@@ -104,7 +104,7 @@ fn main() {
     );
     println!(
         "real modes to {} Hz: {} (whole-model Sturm count {}), worst residual {:.1e}, {} shifts, reduced factor {} nonzeros; residual modes {}; complex solve: {}, residual {:.1e}",
-        config.solver.f_extract_hz, s.real_modes, sub.sturm_count_full_model, s.worst_residual,
+        config.solver.f_extract_hz, s.real_modes, s.sturm_count, s.worst_residual,
         s.shifts, sub.reduced_factor_nonzeros, s.residual_modes, s.complex_solver, s.complex_residual
     );
     println!(

@@ -291,14 +291,11 @@ impl PreparedAnalysis {
         // gather form, which reads each entry once per block of columns. The assembled
         // model keeps the column products its verification was measured with (the complex
         // residual of the ill-conditioned 84.5 Hz cluster moves with their round-off).
-        let project_on = |a: &SparseColMat<usize, f64>| match &substructured {
-            Some(_) => phi.transpose() * symmetric_matmat(a, phi.as_ref()),
-            None => project(a, phi),
+        let times_phi = |a: &SparseColMat<usize, f64>| match &substructured {
+            Some(_) => symmetric_matmat(a, phi.as_ref()),
+            None => matmat(a, phi),
         };
-        let mass_phi = match &substructured {
-            Some(_) => symmetric_matmat(&basis_system.mass, phi.as_ref()),
-            None => matmat(&basis_system.mass, phi),
-        };
+        let mass_phi = times_phi(&basis_system.mass);
         let rows = BasisRows {
             system: &system,
             substructured: substructured.as_deref(),
@@ -326,7 +323,7 @@ impl PreparedAnalysis {
                 .collect(),
             mass: phi.transpose() * &mass_phi,
             damping,
-            stiffness: project_on(&basis_system.stiffness),
+            stiffness: phi.transpose() * times_phi(&basis_system.stiffness),
             normals,
         };
         let component_mass = match &substructured {

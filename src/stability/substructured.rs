@@ -20,12 +20,12 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{c64, Mat};
+use faer::{c64, Mat, MatRef};
 use serde::Serialize;
 
 use super::config::StabilityConfig;
 use super::model::StabilityModel;
-use super::shares::share_groups;
+use super::shares::{component_mass_matrices, share_groups};
 use super::synthesis::{
     contact_loads, wheelset_equations, NODE_RESIDUAL_MODE_DEPTH, RESIDUAL_MODE_DEPTH,
 };
@@ -48,6 +48,9 @@ const PROJECTED_GROUPS: [usize; 2] = [3, 5];
 /// The share group of the low rail, [`PROJECTED_GROUPS`]' complement in the track.
 const REMAINDER_GROUP: usize = 4;
 
+/// A row in no share group for [`component_mass_matrices`].
+const NO_GROUP: usize = usize::MAX;
+
 /// What the substructuring did, for the report.
 #[derive(Debug, Clone, Serialize)]
 pub struct SubstructureSummary {
@@ -61,15 +64,10 @@ pub struct SubstructureSummary {
     pub fixed_interface_modes: usize,
     /// Residual vectors of the interface loads, all substructures.
     pub residual_vectors: usize,
-    /// Equations of the assembled model.
-    pub full_equations: usize,
     /// Equations of the reduced model (wheelset + the track's reduced coordinates).
     pub reduced_equations: usize,
     /// Nonzeros of the reduced model's LDLᵀ factor.
     pub reduced_factor_nonzeros: usize,
-    /// Modes below f_extract of the whole assembled model (one factorisation), which the
-    /// reduced model's count must equal.
-    pub sturm_count_full_model: usize,
     /// Seconds: substructure modes, constraint modes and residual vectors, reduced matrices,
     /// the reduced model's assembly, its Lanczos, the whole model's Sturm count, the residual
     /// modes.
@@ -86,8 +84,9 @@ pub struct SubstructuredModel {
     /// The reduced equation of each equation of the assembled model kept whole, `None` inside a
     /// substructure.
     row_of_equation: Vec<Option<usize>>,
-    /// The share group of each reduced equation kept whole (`None`: a generalised coordinate).
-    group_of_row: Vec<Option<usize>>,
+    /// The share group of each of the wheelset's reduced equations, [`NO_GROUP`] for the
+    /// track's coordinates (whose energy matrices are projected).
+    row_groups: Vec<usize>,
     /// The track's reduction; extras: the damping, then the masses of [`PROJECTED_GROUPS`].
     track: CraigBampton,
     /// The masses of [`PROJECTED_GROUPS`] between the track's kept equations (reduced
@@ -112,7 +111,7 @@ impl SubstructuredModel {
         let track = self.track_rows(phi);
         let blocks = self
             .track
-            .project_extra(0, track.as_ref())
+            .project_extra(0, track)
             .map_err(|e| e.to_string())?;
         Ok(project(&self.reduced.damping, phi) + blocks)
     }
@@ -127,16 +126,7 @@ impl SubstructuredModel {
         mass_phi: &Mat<f64>,
     ) -> Result<Vec<Mat<f64>>, String> {
         let track = self.track_rows(phi);
-        let mut masses: Vec<Mat<f64>> = (0..6)
-            .map(|g| {
-                let rows: Vec<usize> = (0..self.group_of_row.len())
-                    .filter(|&r| self.group_of_row[r] == Some(g) && r < self.track_offset)
-                    .collect();
-                let pick =
-                    |a: &Mat<f64>| Mat::from_fn(rows.len(), a.ncols(), |r, k| a[(rows[r], k)]);
-                pick(phi).transpose() * pick(mass_phi)
-            })
-            .collect();
+        let mut masses = component_mass_matrices(phi, mass_phi, &self.row_groups);
         // The track's part of ΦᵀMΦ (M joins no wheelset equation to the track).
         let mut rest = phi.transpose() * mass_phi;
         for wheelset in &masses {
@@ -145,7 +135,7 @@ impl SubstructuredModel {
         for (extra, &g) in PROJECTED_GROUPS.iter().enumerate() {
             let blocks = self
                 .track
-                .project_extra(extra + 1, track.as_ref())
+                .project_extra(extra + 1, track)
                 .map_err(|e| e.to_string())?;
             masses[g] = project(&self.kept_group_mass[extra], phi) + blocks;
             rest -= &masses[g];
@@ -163,7 +153,7 @@ impl SubstructuredModel {
         }
         let q = Mat::from_fn(q.len(), 2, |i, c| if c == 0 { q[i].re } else { q[i].im });
         let y = phi * &q;
-        let track = self.track.expand(self.track_rows(&y).as_ref()).ok()?;
+        let track = self.track.expand(self.track_rows(&y)).ok()?;
         let mut x = vec![c64::new(0.0, 0.0); self.row_of_equation.len()];
         for (eq, row) in self.row_of_equation.iter().enumerate() {
             if let Some(r) = row.filter(|&r| r < self.track_offset) {
@@ -177,8 +167,8 @@ impl SubstructuredModel {
     }
 
     /// The rows of `a` at the track's reduced coordinates.
-    fn track_rows(&self, a: &Mat<f64>) -> Mat<f64> {
-        a.subrows(self.track_offset, self.track.size()).to_owned()
+    fn track_rows<'a>(&self, a: &'a Mat<f64>) -> MatRef<'a, f64> {
+        a.subrows(self.track_offset, self.track.size())
     }
 }
 
@@ -259,11 +249,9 @@ pub fn substructured_modes(
     for (p, &local) in reduction.interface.iter().enumerate() {
         row_of_equation[track_equations[local]] = Some(interface_offset + p);
     }
-    let mut group_of_row = vec![None; size];
-    for (eq, row) in row_of_equation.iter().enumerate() {
-        if let Some(r) = row {
-            group_of_row[*r] = Some(groups[eq]);
-        }
+    let mut row_groups = vec![NO_GROUP; size];
+    for (r, &eq) in wheelset.iter().enumerate() {
+        row_groups[r] = groups[eq];
     }
     let t = Instant::now();
     let reduced = reduced_model(
@@ -305,8 +293,8 @@ pub fn substructured_modes(
         })
         .map_err(|e| format!("Sturm count of the whole model: {e}"))?;
     seconds.insert("sturm_check".to_string(), t.elapsed().as_secs_f64());
+    // The true count, which the reduced model's (its `found`) must equal.
     real.sturm.expected = full_count;
-    real.sturm.found = real.len();
 
     let t = Instant::now();
     let loads = contact_loads(built, system, RESIDUAL_MODE_DEPTH, NODE_RESIDUAL_MODE_DEPTH)
@@ -339,17 +327,15 @@ pub fn substructured_modes(
         kept_track_equations: reduction.interface.len(),
         fixed_interface_modes: substructures.iter().map(|s| s.modes.len()).sum(),
         residual_vectors: substructures.iter().map(|s| s.residual_count).sum(),
-        full_equations: system.size(),
         reduced_equations: size,
         reduced_factor_nonzeros: real.factor_nonzeros,
-        sturm_count_full_model: full_count,
         seconds,
     };
     Ok((
         SubstructuredModel {
             reduced,
             row_of_equation,
-            group_of_row,
+            row_groups,
             track: reduction,
             kept_group_mass,
             track_equations,

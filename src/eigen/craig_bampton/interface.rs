@@ -39,23 +39,16 @@ impl Template {
             let scale = a.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
             same_pattern_and_values(a, b, scale)
         };
-        let same_columns = || {
-            let entries = || self.columns.iter().flatten();
-            let k_scale = entries().fold(0.0f64, |m, e| m.max(e.1.abs()));
-            let m_scale = entries().fold(0.0f64, |m, e| m.max(e.2.abs()));
-            self.columns.len() == columns.len()
-                && self.columns.iter().zip(columns).all(|(a, b)| {
-                    a.len() == b.len()
-                        && a.iter().zip(b).all(|(x, y)| {
-                            x.0 == y.0
-                                && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * k_scale
-                                && (x.2 - y.2).abs() <= TEMPLATE_TOLERANCE * m_scale
-                        })
-                })
-        };
+        let entries = || self.columns.iter().flatten();
+        let k_scale = entries().fold(0.0f64, |m, e| m.max(e.1.abs()));
+        let m_scale = entries().fold(0.0f64, |m, e| m.max(e.2.abs()));
         same_matrix(&self.stiffness, &interior.stiffness)
             && same_matrix(&self.mass, &interior.mass)
-            && same_columns()
+            && same_columns(&self.columns, columns, |x, y| {
+                x.0 == y.0
+                    && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * k_scale
+                    && (x.2 - y.2).abs() <= TEMPLATE_TOLERANCE * m_scale
+            })
             && self.extras.len() == extras.len()
             && self.extras.iter().zip(extras).all(|(a, b)| a.matches(b))
     }
@@ -170,14 +163,18 @@ impl ExtraPart {
             .chain(self.columns.iter().flatten().map(|e| &e.1))
             .fold(0.0f64, |m, v| m.max(v.abs()));
         same_pattern_and_values(&self.interior, &other.interior, scale)
-            && self.columns.len() == other.columns.len()
-            && self.columns.iter().zip(&other.columns).all(|(a, b)| {
-                a.len() == b.len()
-                    && a.iter()
-                        .zip(b)
-                        .all(|(x, y)| x.0 == y.0 && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * scale)
+            && same_columns(&self.columns, &other.columns, |x, y| {
+                x.0 == y.0 && (x.1 - y.1).abs() <= TEMPLATE_TOLERANCE * scale
             })
     }
+}
+
+/// Whether two sets of interface columns have the same lengths and `same` entries.
+fn same_columns<T>(a: &[Vec<T>], b: &[Vec<T>], same: impl Fn(&T, &T) -> bool) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q)))
 }
 
 /// Whether `a` and `b` have one pattern and entries within [`TEMPLATE_TOLERANCE`] × `scale`.
