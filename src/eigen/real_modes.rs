@@ -34,6 +34,7 @@ use crate::fe::SystemMatrices;
 use lanczos::{lanczos_run, MBasis, RunLimits};
 
 mod lanczos;
+mod refinement;
 
 /// Settings of the real-mode extraction.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -21,6 +21,7 @@ use super::super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times}
 use super::super::factor::ShiftedFactor;
 use super::super::sparse_ops::{symmetric_matmat, symmetric_matmat_pair};
 use super::super::EigenError;
+use super::refinement::refine_rejected;
 use crate::fe::SystemMatrices;
 
 /// Vectors kept together with their mass products, as columns of two n × k matrices.
@@ -220,7 +221,7 @@ pub(super) fn lanczos_run(
                 .filter(in_range)
                 .collect();
             if inside.len() >= limits.want || last {
-                let mut r = accept(system, &basis, &inside, steps, limits);
+                let mut r = accept(system, factor, locked, &basis, &inside, steps, limits);
                 r.pending = pairs
                     .iter()
                     .filter(|pair| !pair.converged)
@@ -355,7 +356,7 @@ fn m_orthonormalise(
 /// (CholQR2: Yamamoto et al. 2015): G = Wᵀ M W = Rᵀ R, W ← W R⁻¹, all matrix products.
 /// `None` when W is too ill-conditioned for it (a pivot of R below 1e−5 of the largest, i.e.
 /// κ_M(W) ≳ 1e5), and the caller falls back to Gram–Schmidt with column replacement.
-fn cholesky_qr2(w: MatRef<'_, f64>, mw: MatRef<'_, f64>) -> Option<OrthonormalBlock> {
+pub(super) fn cholesky_qr2(w: MatRef<'_, f64>, mw: MatRef<'_, f64>) -> Option<OrthonormalBlock> {
     let p = w.ncols();
     let (mut q, mut mq) = (w.to_owned(), mw.to_owned());
     let mut b = Mat::<f64>::identity(p, p);
@@ -481,9 +482,11 @@ fn ritz_pairs(
 }
 
 /// Forms the Ritz vectors Q S of the pairs in one product, M-normalises them and keeps those
-/// whose true residual passes.
+/// whose true residual passes; the others go through [`refine_rejected`].
 fn accept(
     system: &SystemMatrices,
+    factor: &ShiftedFactor<'_>,
+    locked: &MBasis,
     basis: &MBasis,
     pairs: &[&RitzPair],
     steps: usize,
@@ -496,6 +499,7 @@ fn accept(
     tall_times_add(x.as_mut(), basis.matrix(), s.as_ref(), 1.0);
     let (kx, mx) = symmetric_matmat_pair(&system.stiffness, &system.mass, x.as_ref());
     let mut keep = Vec::new();
+    let mut rejected = Vec::new();
     let mut residuals = Vec::new();
     for (c, pair) in pairs.iter().enumerate() {
         let residual = super::relative_residual(
@@ -508,16 +512,30 @@ fn accept(
         if residual.1 <= limits.residual_tolerance {
             keep.push((c, residual.0));
             residuals.push(residual.1);
+        } else {
+            rejected.push((c, residual.0));
         }
     }
-    let vectors = Mat::from_fn(n, keep.len(), |i, c| keep[c].1 * x[(i, keep[c].0)]);
-    let mass_vectors = Mat::from_fn(n, keep.len(), |i, c| keep[c].1 * mx[(i, keep[c].0)]);
-    LanczosRun {
+    let scaled = |a: &Mat<f64>, columns: &[(usize, f64)]| {
+        Mat::from_fn(n, columns.len(), |i, k| columns[k].1 * a[(i, columns[k].0)])
+    };
+    let mut run = LanczosRun {
         values: keep.iter().map(|&(c, _)| pairs[c].eigenvalue).collect(),
-        vectors,
-        mass_vectors,
+        vectors: scaled(&x, &keep),
+        mass_vectors: scaled(&mx, &keep),
         residuals,
         steps,
         pending: Vec::new(),
+    };
+    if !rejected.is_empty() {
+        refine_rejected(
+            system,
+            factor,
+            locked,
+            &mut run,
+            scaled(&x, &rejected),
+            limits,
+        );
     }
+    run
 }
