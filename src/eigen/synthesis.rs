@@ -21,11 +21,11 @@ use std::time::Instant;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::Mat;
 
-use super::dense::symmetric_eigen;
+use super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
 use super::factor::PencilAnalysis;
 use super::real_modes::{RealModes, SturmCheck};
 use super::residual_modes::{ResidualLoad, ResidualModes};
-use super::sparse_ops::{dot, matmat, matvec, norm};
+use super::sparse_ops::{dot, matmat, matvec, norm, symmetric_matmat};
 use super::EigenError;
 use crate::fe::SystemMatrices;
 
@@ -115,6 +115,11 @@ pub(super) fn restrict(
 /// With the modes Φ removed, R₁ is the residual flexibility Σ_{k>m} φ_k φ_kᵀ F / (λ_k − σ) and
 /// R₂ its first dynamic correction, so the joint's response at frequency ω is captured to
 /// O(((ω² − σ)/λ_{m+1})²). Vectors already spanned (remainder below 1e-8) are dropped.
+///
+/// The loads of one Krylov level are solved together and deflated against Φ by matrix
+/// products (MΦ by the blocked [`symmetric_matmat`]: on the substructured paper-size model, 1 767
+/// modes and a mass matrix of dense blocks, the column-by-column product alone took minutes);
+/// the Gram–Schmidt against the vectors kept stays column by column, in load order.
 pub fn residual_vectors(
     component: &SystemMatrices,
     modes: &Mat<f64>,
@@ -124,7 +129,7 @@ pub fn residual_vectors(
     let analysis = PencilAnalysis::new(&component.stiffness, &component.mass)?;
     let factor = analysis.factor(shift)?;
     let n = component.size();
-    let mass_modes = matmat(&component.mass, modes);
+    let mass_modes = symmetric_matmat(&component.mass, modes.as_ref());
     let mut kept: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
     // The current block: each right-hand side with the blocks still to come after it.
     let mut block: Vec<(Vec<f64>, usize)> = loads
@@ -133,38 +138,54 @@ pub fn residual_vectors(
         .map(|l| (l.vector.clone(), l.depth - 1))
         .collect();
     while !block.is_empty() {
+        let mut x = Mat::<f64>::from_fn(n, block.len(), |i, c| block[c].0[i]);
+        factor.solve_in_place(x.as_mut());
+        let mx = symmetric_matmat(&component.mass, x.as_ref());
+        let before: Vec<f64> = (0..x.ncols())
+            .map(|c| column_dot(&x, &mx, c).max(0.0).sqrt())
+            .collect();
         let mut next = Vec::new();
-        for (rhs, remaining) in &block {
-            let mut x = rhs.clone();
-            factor.solve_vector(&mut x);
-            let mut mx = vec![0.0; n];
-            matvec(&component.mass, &x, &mut mx);
-            let before = dot(&x, &mx).max(0.0).sqrt();
-            for _pass in 0..2 {
-                let c = mass_modes.transpose() * Mat::from_fn(n, 1, |i, _| x[i]);
-                let correction = modes * &c;
-                x.iter_mut()
-                    .enumerate()
-                    .for_each(|(i, v)| *v -= correction[(i, 0)]);
-                for (q, mq) in &kept {
-                    let c = dot(mq, &x);
-                    x.iter_mut().zip(q).for_each(|(v, qi)| *v -= c * qi);
+        for pass in 0..2 {
+            let c = tall_transpose_times(mass_modes.as_ref(), x.as_ref());
+            tall_times_add(x.as_mut(), modes.as_ref(), c.as_ref(), -1.0);
+            for (col, &(_, remaining)) in block.iter().enumerate() {
+                let mut v: Vec<f64> = x.col(col).iter().copied().collect();
+                // The second pass also meets this block's vectors kept before this one, which
+                // the first did not: against the kept vectors it goes twice.
+                for _sweep in 0..1 + pass {
+                    for (q, mq) in &kept {
+                        let c = dot(mq, &v);
+                        v.iter_mut().zip(q).for_each(|(a, qi)| *a -= c * qi);
+                    }
                 }
-            }
-            matvec(&component.mass, &x, &mut mx);
-            let after = dot(&x, &mx).max(0.0).sqrt();
-            if before > 0.0 && after > 1e-8 * before {
-                x.iter_mut().for_each(|v| *v /= after);
-                mx.iter_mut().for_each(|v| *v /= after);
-                if *remaining > 0 {
-                    next.push((mx.clone(), remaining - 1));
+                if pass == 0 {
+                    x.col_mut(col).iter_mut().zip(&v).for_each(|(a, b)| *a = *b);
+                    continue;
                 }
-                kept.push((x, mx));
+                let mut mv = vec![0.0; n];
+                matvec(&component.mass, &v, &mut mv);
+                let after = dot(&v, &mv).max(0.0).sqrt();
+                if before[col] > 0.0 && after > 1e-8 * before[col] {
+                    v.iter_mut().for_each(|a| *a /= after);
+                    mv.iter_mut().for_each(|a| *a /= after);
+                    if remaining > 0 {
+                        next.push((mv.clone(), remaining - 1));
+                    }
+                    kept.push((v, mv));
+                }
             }
         }
         block = next;
     }
     Ok(Mat::from_fn(n, kept.len(), |i, k| kept[k].0[i]))
+}
+
+fn column_dot(a: &Mat<f64>, b: &Mat<f64>, c: usize) -> f64 {
+    a.col(c)
+        .iter()
+        .zip(b.col(c).iter())
+        .map(|(x, y)| x * y)
+        .sum()
 }
 
 /// The modes of the coupled `system` with f ≤ `max_frequency_hz`, by Rayleigh–Ritz on the
