@@ -4,6 +4,7 @@
 //! ([`complex_modes`]), and dense full-space references for small models ([`dense`]).
 
 pub mod complex_modes;
+pub mod complex_schur;
 pub mod craig_bampton;
 pub mod dense;
 pub mod factor;
