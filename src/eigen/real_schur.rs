@@ -3,9 +3,10 @@
 //! hang), the eigenvectors by back substitution on the quasi-triangular T (as LAPACK's
 //! dtrevc: Golub & Van Loan, 4th ed., §7.6.4) and z = Q y.
 //!
-//! Used for the companion problem instead of faer 0.24.4's `Eigen`, which looped without end
-//! (in its aggressive-early-deflation Schur swap) on a friction-coupled companion matrix of
-//! order ~200 (docs/numerics.md).
+//! Used for the companion problem instead of faer 0.24.4's real `Eigen`, which looped without
+//! end (in its aggressive-early-deflation Schur swap) on a friction-coupled companion matrix of
+//! order ~200 (docs/numerics.md); from order 1 000 on, faer's complex path is used instead
+//! ([`super::complex_schur`]), which is bounded and blocked.
 
 use faer::c64;
 use nalgebra::DMatrix;
