@@ -35,7 +35,7 @@ pub fn real_eigen_by_complex_schur(
     let scale = (0..n).map(|k| s[k].norm()).fold(0.0, f64::max);
     let mut values = Vec::with_capacity(n);
     let mut vectors = Vec::with_capacity(n);
-    let mut below = 0;
+    let (mut above, mut below) = (0, 0);
     for k in 0..n {
         let lambda = s[k];
         let z: Vec<c64> = normalised((0..n).map(|i| u[(i, k)]).collect());
@@ -43,6 +43,7 @@ pub fn real_eigen_by_complex_schur(
             values.push(c64::new(lambda.re, 0.0));
             vectors.push(z);
         } else if lambda.im > 0.0 {
+            above += 1;
             values.push(lambda.conj());
             vectors.push(z.iter().map(|x| x.conj()).collect());
             values.push(lambda);
@@ -51,11 +52,10 @@ pub fn real_eigen_by_complex_schur(
             below += 1;
         }
     }
-    if values.len() != n {
+    if above != below {
         return Err(EigenError::NotConverged {
             detail: format!(
-                "the complex Schur decomposition of a {n}×{n} real matrix gave {} eigenvalues above the real axis and {below} below",
-                (values.len() - (n - 2 * below)) / 2
+                "the complex Schur decomposition of a {n}×{n} real matrix gave {above} eigenvalues above the real axis and {below} below"
             ),
         });
     }

@@ -35,7 +35,7 @@ use std::time::Instant;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatRef};
 
-use super::dense::{generalized_symmetric, tall_times_add, tall_transpose_times};
+use super::dense::{column, generalized_symmetric, tall_times_add, tall_transpose_times};
 use super::factor::PencilAnalysis;
 use super::real_modes::{
     real_modes, real_modes_with_progress, relative_residual, Progress, RealModeSettings, RealModes,
@@ -327,9 +327,7 @@ impl CraigBampton {
         }
         Ok(x)
     }
-}
 
-impl CraigBampton {
     /// Qᵀ A_r Q for the extra matrix `index` of [`Self::new`] without its interface–interface
     /// part A_BB (the caller's): Σ_s Q_sᵀ G_s Q_s, with G_s the substructure's block and Q_s
     /// the rows of `q` (reduced coordinates × columns) at its coordinates and interface
@@ -524,11 +522,6 @@ fn stack(top: Mat<f64>, bottom: Mat<f64>) -> Mat<f64> {
             bottom[(i - split, j)]
         }
     })
-}
-
-/// Column `c` of `a` as a slice.
-fn column(a: &Mat<f64>, c: usize) -> &[f64] {
-    a.col(c).try_as_col_major().expect("contiguous").as_slice()
 }
 
 /// The reduced K_r and M_r, one pattern, from each substructure's blocks.

@@ -81,6 +81,20 @@ pub fn full_space_complex_modes(system: &SystemMatrices) -> Result<ComplexModes,
 /// Rows per task of the row-blocked products below.
 const ROW_BLOCK: usize = 4096;
 
+/// The dot product of column i of `a` with column k of `b`.
+pub fn dot_columns(a: MatRef<'_, f64>, i: usize, b: MatRef<'_, f64>, k: usize) -> f64 {
+    a.col(i)
+        .iter()
+        .zip(b.col(k).iter())
+        .map(|(x, y)| x * y)
+        .sum()
+}
+
+/// Column `c` of an owned matrix as a slice.
+pub fn column(a: &Mat<f64>, c: usize) -> &[f64] {
+    a.col(c).try_as_col_major().expect("contiguous").as_slice()
+}
+
 /// Aᵀ B for tall A (n × k) and B (n × p), as a sum over row blocks computed in parallel,
 /// each block by a sequential product. Coarse tasks keep the products fast when another
 /// process holds a core: rayon then runs the blocks on the threads it has, while a

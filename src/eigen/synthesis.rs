@@ -21,7 +21,7 @@ use std::time::Instant;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::Mat;
 
-use super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::dense::{column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times};
 use super::factor::PencilAnalysis;
 use super::real_modes::{RealModes, SturmCheck};
 use super::residual_modes::{ResidualLoad, ResidualModes};
@@ -116,10 +116,10 @@ pub(super) fn restrict(
 /// R₂ its first dynamic correction, so the joint's response at frequency ω is captured to
 /// O(((ω² − σ)/λ_{m+1})²). Vectors already spanned (remainder below 1e-8) are dropped.
 ///
-/// The loads of one Krylov level are solved together and deflated against Φ by matrix
+/// The loads of one Krylov level are solved together and deflated (twice) against Φ by matrix
 /// products (MΦ by the blocked [`symmetric_matmat`]: on the substructured paper-size model, 1 767
 /// modes and a mass matrix of dense blocks, the column-by-column product alone took minutes);
-/// the Gram–Schmidt against the vectors kept stays column by column, in load order.
+/// then each, in load order, against the vectors kept before it (twice, column by column).
 pub fn residual_vectors(
     component: &SystemMatrices,
     modes: &Mat<f64>,
@@ -142,50 +142,36 @@ pub fn residual_vectors(
         factor.solve_in_place(x.as_mut());
         let mx = symmetric_matmat(&component.mass, x.as_ref());
         let before: Vec<f64> = (0..x.ncols())
-            .map(|c| column_dot(&x, &mx, c).max(0.0).sqrt())
+            .map(|c| dot_columns(x.as_ref(), c, mx.as_ref(), c).max(0.0).sqrt())
             .collect();
-        let mut next = Vec::new();
-        for pass in 0..2 {
+        for _pass in 0..2 {
             let c = tall_transpose_times(mass_modes.as_ref(), x.as_ref());
             tall_times_add(x.as_mut(), modes.as_ref(), c.as_ref(), -1.0);
-            for (col, &(_, remaining)) in block.iter().enumerate() {
-                let mut v: Vec<f64> = x.col(col).iter().copied().collect();
-                // The second pass also meets this block's vectors kept before this one, which
-                // the first did not: against the kept vectors it goes twice.
-                for _sweep in 0..1 + pass {
-                    for (q, mq) in &kept {
-                        let c = dot(mq, &v);
-                        v.iter_mut().zip(q).for_each(|(a, qi)| *a -= c * qi);
-                    }
+        }
+        let mut next = Vec::new();
+        for (col, &(_, remaining)) in block.iter().enumerate() {
+            let mut v = column(&x, col).to_vec();
+            for _pass in 0..2 {
+                for (q, mq) in &kept {
+                    let c = dot(mq, &v);
+                    v.iter_mut().zip(q).for_each(|(a, qi)| *a -= c * qi);
                 }
-                if pass == 0 {
-                    x.col_mut(col).iter_mut().zip(&v).for_each(|(a, b)| *a = *b);
-                    continue;
+            }
+            let mut mv = vec![0.0; n];
+            matvec(&component.mass, &v, &mut mv);
+            let after = dot(&v, &mv).max(0.0).sqrt();
+            if before[col] > 0.0 && after > 1e-8 * before[col] {
+                v.iter_mut().for_each(|a| *a /= after);
+                mv.iter_mut().for_each(|a| *a /= after);
+                if remaining > 0 {
+                    next.push((mv.clone(), remaining - 1));
                 }
-                let mut mv = vec![0.0; n];
-                matvec(&component.mass, &v, &mut mv);
-                let after = dot(&v, &mv).max(0.0).sqrt();
-                if before[col] > 0.0 && after > 1e-8 * before[col] {
-                    v.iter_mut().for_each(|a| *a /= after);
-                    mv.iter_mut().for_each(|a| *a /= after);
-                    if remaining > 0 {
-                        next.push((mv.clone(), remaining - 1));
-                    }
-                    kept.push((v, mv));
-                }
+                kept.push((v, mv));
             }
         }
         block = next;
     }
     Ok(Mat::from_fn(n, kept.len(), |i, k| kept[k].0[i]))
-}
-
-fn column_dot(a: &Mat<f64>, b: &Mat<f64>, c: usize) -> f64 {
-    a.col(c)
-        .iter()
-        .zip(b.col(c).iter())
-        .map(|(x, y)| x * y)
-        .sum()
 }
 
 /// The modes of the coupled `system` with f ≤ `max_frequency_hz`, by Rayleigh–Ritz on the

@@ -296,6 +296,7 @@ impl PreparedAnalysis {
             None => matmat(a, phi),
         };
         let mass_phi = times_phi(&basis_system.mass);
+        let projected_mass = phi.transpose() * &mass_phi;
         let rows = BasisRows {
             system: &system,
             substructured: substructured.as_deref(),
@@ -321,13 +322,13 @@ impl PreparedAnalysis {
                 .iter()
                 .map(|c| c.normal_stiffness_n_per_m)
                 .collect(),
-            mass: phi.transpose() * &mass_phi,
+            mass: projected_mass,
             damping,
             stiffness: phi.transpose() * times_phi(&basis_system.stiffness),
             normals,
         };
         let component_mass = match &substructured {
-            Some(s) => s.component_masses(phi, &mass_phi)?,
+            Some(s) => s.component_masses(phi, &mass_phi, &reduced.mass)?,
             None => component_mass_matrices(phi, &mass_phi, &share_groups(&built, &system)),
         };
         seconds.insert("projection".to_string(), t.elapsed().as_secs_f64());

@@ -118,17 +118,18 @@ impl SubstructuredModel {
 
     /// B_g = (TΦ)_gᵀ (M T Φ)_g for the six share groups: the wheelset's rows as kept, the
     /// high rail and the sleepers from their projected masses (M joins none of the groups, so
-    /// M_g is M restricted to group g's rows and columns), the low rail as the rest of ΦᵀMΦ
-    /// (`mass_phi` = MΦ on the reduced model).
+    /// M_g is M restricted to group g's rows and columns), the low rail as the rest of
+    /// `projected_mass` = ΦᵀMΦ (`mass_phi` = MΦ on the reduced model).
     pub fn component_masses(
         &self,
         phi: &Mat<f64>,
         mass_phi: &Mat<f64>,
+        projected_mass: &Mat<f64>,
     ) -> Result<Vec<Mat<f64>>, String> {
         let track = self.track_rows(phi);
         let mut masses = component_mass_matrices(phi, mass_phi, &self.row_groups);
         // The track's part of ΦᵀMΦ (M joins no wheelset equation to the track).
-        let mut rest = phi.transpose() * mass_phi;
+        let mut rest = projected_mass.clone();
         for wheelset in &masses {
             rest -= wheelset;
         }

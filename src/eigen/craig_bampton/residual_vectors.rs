@@ -3,7 +3,7 @@
 
 use faer::{Mat, MatRef};
 
-use super::super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::super::dense::{dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times};
 use super::super::factor::ShiftedFactor;
 use super::super::sparse_ops::symmetric_matmat;
 use crate::fe::SystemMatrices;
@@ -33,14 +33,7 @@ pub(super) fn block_residual_vectors(
         // Unit M-norm columns, so that the drop tolerance is relative.
         let mx = symmetric_matmat(&interior.mass, x.as_ref());
         for c in 0..x.ncols() {
-            let norm = x
-                .col(c)
-                .iter()
-                .zip(mx.col(c).iter())
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt();
+            let norm = dot_columns(x.as_ref(), c, mx.as_ref(), c).max(0.0).sqrt();
             if norm > 0.0 {
                 x.col_mut(c).iter_mut().for_each(|v| *v /= norm);
             }

@@ -17,7 +17,9 @@ use faer::{Mat, MatMut, MatRef};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use super::super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::super::dense::{
+    column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times,
+};
 use super::super::factor::ShiftedFactor;
 use super::super::sparse_ops::{symmetric_matmat, symmetric_matmat_pair};
 use super::super::EigenError;
@@ -392,14 +394,6 @@ fn m_norm(system: &SystemMatrices, v: MatRef<'_, f64>) -> f64 {
     dot_columns(v, 0, mv.as_ref(), 0).max(0.0).sqrt()
 }
 
-fn dot_columns(a: MatRef<'_, f64>, i: usize, b: MatRef<'_, f64>, k: usize) -> f64 {
-    a.col(i)
-        .iter()
-        .zip(b.col(k).iter())
-        .map(|(x, y)| x * y)
-        .sum()
-}
-
 /// Column i of `a` −= r · column k of `a`.
 fn subtract_column(mut a: MatMut<'_, f64>, i: usize, k: usize, r: f64) {
     let n = a.nrows();
@@ -503,9 +497,9 @@ fn accept(
     let mut residuals = Vec::new();
     for (c, pair) in pairs.iter().enumerate() {
         let residual = super::relative_residual(
-            x.col(c).try_as_col_major().expect("contiguous").as_slice(),
-            mx.col(c).try_as_col_major().expect("contiguous").as_slice(),
-            kx.col(c).try_as_col_major().expect("contiguous").as_slice(),
+            column(&x, c),
+            column(&mx, c),
+            column(&kx, c),
             pair.eigenvalue,
             limits.lower.abs(),
         );

@@ -16,7 +16,9 @@
 
 use faer::Mat;
 
-use super::super::dense::{symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::super::dense::{
+    column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times,
+};
 use super::super::factor::ShiftedFactor;
 use super::super::sparse_ops::symmetric_matmat;
 use super::lanczos::{cholesky_qr2, LanczosRun, MBasis, RunLimits};
@@ -39,23 +41,23 @@ pub(super) fn refine_rejected(
     let n = system.size();
     let mut y = symmetric_matmat(&system.mass, x.as_ref());
     factor.solve_in_place(y.as_mut());
-    let before = m_norms(system, &y);
-    let mut accepted = MBasis::with_capacity(n, run.values.len());
-    accepted.push(run.vectors.as_ref(), run.mass_vectors.as_ref());
+    let before = m_norms(&y, &symmetric_matmat(&system.mass, y.as_ref()));
     for _pass in 0..2 {
         locked.orthogonalise(y.as_mut());
-        accepted.orthogonalise(y.as_mut());
+        let c = tall_transpose_times(run.mass_vectors.as_ref(), y.as_ref());
+        tall_times_add(y.as_mut(), run.vectors.as_ref(), c.as_ref(), -1.0);
     }
-    let after = m_norms(system, &y);
+    let my = symmetric_matmat(&system.mass, y.as_ref());
+    let after = m_norms(&y, &my);
     let kept: Vec<usize> = (0..y.ncols())
         .filter(|&c| after[c] > KEPT_FRACTION * before[c])
         .collect();
     if kept.is_empty() {
         return;
     }
-    let y = Mat::from_fn(n, kept.len(), |i, c| y[(i, kept[c])]);
-    let my = symmetric_matmat(&system.mass, y.as_ref());
-    let Some((q, mq, _)) = cholesky_qr2(y.as_ref(), my.as_ref()) else {
+    let kept_columns = |a: &Mat<f64>| Mat::from_fn(n, kept.len(), |i, c| a[(i, kept[c])]);
+    let Some((q, mq, _)) = cholesky_qr2(kept_columns(&y).as_ref(), kept_columns(&my).as_ref())
+    else {
         return;
     };
     let kq = symmetric_matmat(&system.stiffness, q.as_ref());
@@ -71,16 +73,15 @@ pub(super) fn refine_rejected(
         b
     };
     let (v, kv, mv) = (times_s(&q), times_s(&kq), times_s(&mq));
-    let column = |a: &Mat<f64>, c: usize| -> Vec<f64> { a.col(c).iter().copied().collect() };
     let mut passed = Vec::new();
     for (c, &value) in values.iter().enumerate() {
         if !(value >= limits.lower && value < limits.upper) {
             continue;
         }
         let (scale, residual) = super::relative_residual(
-            &column(&v, c),
-            &column(&mv, c),
-            &column(&kv, c),
+            column(&v, c),
+            column(&mv, c),
+            column(&kv, c),
             value,
             limits.lower.abs(),
         );
@@ -92,34 +93,15 @@ pub(super) fn refine_rejected(
     }
     let scaled =
         |a: &Mat<f64>| Mat::from_fn(n, passed.len(), |i, k| passed[k].1 * a[(i, passed[k].0)]);
-    run.vectors = side_by_side(&run.vectors, &scaled(&v));
-    run.mass_vectors = side_by_side(&run.mass_vectors, &scaled(&mv));
+    run.vectors = faer::concat![[run.vectors, scaled(&v)]];
+    run.mass_vectors = faer::concat![[run.mass_vectors, scaled(&mv)]];
 }
 
-fn m_norms(system: &SystemMatrices, y: &Mat<f64>) -> Vec<f64> {
-    let my = symmetric_matmat(&system.mass, y.as_ref());
+/// The M-norm of each column of `y`, from `my` = M y.
+fn m_norms(y: &Mat<f64>, my: &Mat<f64>) -> Vec<f64> {
     (0..y.ncols())
-        .map(|c| {
-            y.col(c)
-                .iter()
-                .zip(my.col(c).iter())
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt()
-        })
+        .map(|c| dot_columns(y.as_ref(), c, my.as_ref(), c).max(0.0).sqrt())
         .collect()
-}
-
-fn side_by_side(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
-    let k = a.ncols();
-    Mat::from_fn(a.nrows(), k + b.ncols(), |i, j| {
-        if j < k {
-            a[(i, j)]
-        } else {
-            b[(i, j - k)]
-        }
-    })
 }
 
 #[cfg(test)]
