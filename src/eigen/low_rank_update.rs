@@ -38,10 +38,9 @@
 
 use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat, MatRef};
-use rayon::prelude::*;
 
 use super::real_schur::real_eigen;
-use super::secular::{Eigenvector, RigidPole, Roots, Secular};
+use super::secular::{RigidPole, Roots, Secular, VectorRequest};
 use super::EigenError;
 
 /// Relative error of the power sums Σλ, Σλ² above which the eigenvalues are rejected.
@@ -154,8 +153,8 @@ impl Diagonalised {
         }
         let (values, vectors) = real_eigen(nalgebra::DMatrix::from_fn(n, n, |i, j| a0[(i, j)]))?;
         let right = Mat::<c64>::from_fn(n, n, |i, k| vectors[k][i]);
-        let left = right.partial_piv_lu().inverse();
         let partner = conjugate_partners(&values);
+        let left = conjugate_symmetric_rows(right.partial_piv_lu().inverse(), &partner);
         let spectral_radius = values.iter().map(|d| d.norm()).fold(0.0, f64::max);
         let a0_complex = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a0[(i, j)], 0.0));
         let similar = &left * (&a0_complex * &right);
@@ -296,33 +295,49 @@ impl Diagonalised {
             checked,
         } = select(&values);
         // The residual check covers every eigenpair in `checked`, whichever vectors are kept,
-        // so that it does not depend on what the caller needed; the kept vectors are those
-        // checked ones (and formed once), plus any the caller did not ask to check.
-        let checked: Vec<(usize, Eigenvector, f64)> = checked
-            .par_iter()
-            .map(|&i| {
-                let vector = secular.eigenvector(i, values[i], inverses[i].as_deref());
-                let residual = secular.residual(&vector, values[i]) / self.spectral_radius
-                    + self.decomposition_error(&vector.y);
-                (i, vector, residual)
+        // so that it does not depend on what the caller needed; each vector is formed once.
+        let mut requests: Vec<VectorRequest> = checked
+            .iter()
+            .map(|&index| VectorRequest {
+                index,
+                check: true,
+                keep: false,
             })
             .collect();
-        let worst = checked.iter().map(|c| c.2).fold(0.0, f64::max);
-        let mut checked: std::collections::HashMap<usize, Eigenvector> = checked
-            .into_iter()
-            .map(|(i, vector, _)| (i, vector))
-            .collect();
+        let mut position = vec![usize::MAX; n];
+        for (j, request) in requests.iter().enumerate() {
+            position[request.index] = j;
+        }
+        for &index in &vector_indices {
+            match position[index] {
+                usize::MAX => {
+                    position[index] = requests.len();
+                    requests.push(VectorRequest {
+                        index,
+                        check: false,
+                        keep: true,
+                    });
+                }
+                j => requests[j].keep = true,
+            }
+        }
+        let pairs = secular.eigenpairs(&requests, &values, &inverses, &|y| {
+            self.decomposition_error(y)
+        });
+        let worst = pairs
+            .iter()
+            .filter_map(|pair| pair.residual)
+            .map(|[similar, bound]| similar / self.spectral_radius + bound)
+            .fold(0.0, f64::max);
         let mut y = Mat::<c64>::zeros(n, vector_indices.len());
         let mut couplings = Mat::<c64>::zeros(r, vector_indices.len());
         for (c, &i) in vector_indices.iter().enumerate() {
-            let vector = checked
-                .remove(&i)
-                .unwrap_or_else(|| secular.eigenvector(i, values[i], inverses[i].as_deref()));
-            for (k, v) in vector.y.into_iter().enumerate() {
-                y[(k, c)] = v;
+            let pair = &pairs[position[i]];
+            for (k, v) in pair.y.iter().flatten().enumerate() {
+                y[(k, c)] = *v;
             }
-            for (a, v) in vector.coupling.into_iter().enumerate() {
-                couplings[(a, c)] = v;
+            for (a, v) in pair.coupling.iter().enumerate() {
+                couplings[(a, c)] = *v;
             }
         }
         let vectors = self.right.subrows(rows.start, rows.len()) * &y;
@@ -377,6 +392,22 @@ impl Diagonalised {
             (sum_sq - trace_sq).norm() / scale_sq,
         ]
     }
+}
+
+/// V⁻¹ with the structure of the exact inverse of a real matrix's eigenvectors: the row of a
+/// pair's second member the conjugate of the first's, a real pole's row real (an LU inverse
+/// keeps it only to rounding). The secular sums rely on it ([`super::secular`]).
+fn conjugate_symmetric_rows(mut left: Mat<c64>, partner: &[usize]) -> Mat<c64> {
+    for (k, &first) in partner.iter().enumerate() {
+        for j in 0..left.ncols() {
+            left[(k, j)] = match first.cmp(&k) {
+                std::cmp::Ordering::Less => left[(first, j)].conj(),
+                std::cmp::Ordering::Equal => c64::new(left[(k, j)].re, 0.0),
+                std::cmp::Ordering::Greater => left[(k, j)],
+            };
+        }
+    }
+    left
 }
 
 /// Each eigenvalue's conjugate partner (itself when real), assuming pairs are adjacent as
