@@ -3,6 +3,7 @@
 //! same mode shapes, the Sturm count of the whole model, and a contact angle re-analysed on
 //! the substructured basis as a rebuild.
 
+use corrugation::eigen::{Progress, ProgressStage};
 use corrugation::stability::config::RealModeMethod;
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport};
 
@@ -39,10 +40,15 @@ fn config(method: RealModeMethod, fidelity: &str, depth: usize) -> StabilityConf
     config
 }
 
-fn analyse(config: &StabilityConfig, op: &OperatingPoint) -> (PreparedAnalysis, StabilityReport) {
-    let prepared = PreparedAnalysis::new(config, op, &mut |_| {}).unwrap();
+/// The prepared analysis, its report and the progress reports it made.
+fn analyse(
+    config: &StabilityConfig,
+    op: &OperatingPoint,
+) -> (PreparedAnalysis, StabilityReport, Vec<Progress>) {
+    let mut reports = Vec::new();
+    let prepared = PreparedAnalysis::new(config, op, &mut |p| reports.push(p)).unwrap();
     let report = prepared.analyse(config.mu, op).unwrap();
-    (prepared, report)
+    (prepared, report, reports)
 }
 
 /// Worst relative difference in f, worst differences in ξ of the lightly damped modes
@@ -79,8 +85,9 @@ fn compare_with_lanczos(
     tolerances: [f64; 4],
 ) -> (PreparedAnalysis, StabilityReport, StabilityReport) {
     let op = OperatingPoint::paper_fig4();
-    let (_, lanczos) = analyse(&config(RealModeMethod::Lanczos, fidelity, 2), &op);
-    let (prepared, sub) = analyse(&config(RealModeMethod::Substructured, fidelity, 2), &op);
+    let (_, lanczos, _) = analyse(&config(RealModeMethod::Lanczos, fidelity, 2), &op);
+    let (prepared, sub, progress) =
+        analyse(&config(RealModeMethod::Substructured, fidelity, 2), &op);
     let summary = sub
         .solve
         .substructures
@@ -88,6 +95,23 @@ fn compare_with_lanczos(
         .expect("substructure summary");
     println!("{}", serde_json::to_string(summary).unwrap());
     assert!(summary.substructures >= 3);
+    // Progress: every substructure reduced, in order, then the reduced model's modes.
+    let (reductions, modes): (Vec<Progress>, Vec<Progress>) = progress
+        .iter()
+        .partition(|p| p.stage == ProgressStage::TrackSubstructures);
+    let counted: Vec<(usize, usize)> = reductions.iter().map(|p| (p.found, p.expected)).collect();
+    let expected: Vec<(usize, usize)> = (1..=summary.substructures)
+        .map(|done| (done, summary.substructures))
+        .collect();
+    assert_eq!(counted, expected);
+    assert!(progress[..reductions.len()]
+        .iter()
+        .all(|p| p.stage == ProgressStage::TrackSubstructures));
+    let last = modes.last().expect("the reduced model's Lanczos reports");
+    assert_eq!(
+        (last.found, last.expected),
+        (sub.solve.real_modes, sub.solve.real_modes)
+    );
     assert!(summary.reduced_equations < sub.solve.dof);
     // The reduced model's count against the whole assembled model's inertia count.
     assert_eq!(sub.solve.real_modes, sub.solve.sturm_count);

@@ -316,8 +316,11 @@ impl Model {
             events("building the model and extracting its real modes (configuration changed, or a contact moved off its prepared mesh nodes)");
             let mut progress = |p: corrugation::eigen::Progress| {
                 events(&format!(
-                    "real modes: {} of {} found after {:.1} s",
-                    p.found, p.expected, p.elapsed_seconds
+                    "{}: {} of {} after {:.1} s",
+                    p.stage.label(),
+                    p.found,
+                    p.expected,
+                    p.elapsed_seconds
                 ))
             };
             self.prepared = None;

@@ -113,14 +113,23 @@ pub fn load_config(
     Ok(config)
 }
 
-/// A progress callback for the real-mode extraction that reports on stderr once the solve has
-/// taken more than a second since `started`.
+/// A progress callback for the long stages (real modes, track substructures) that reports on
+/// stderr, one line per stage rewritten in place, once the solve has taken more than a second
+/// since `started`.
 pub fn progress_on_stderr(started: std::time::Instant) -> impl FnMut(crate::eigen::Progress) {
+    let mut last_stage = None;
     move |p: crate::eigen::Progress| {
         if started.elapsed().as_secs_f64() > 1.0 {
+            if last_stage.is_some_and(|s| s != p.stage) {
+                eprintln!();
+            }
+            last_stage = Some(p.stage);
             eprint!(
-                "\rreal modes: {} / {} ({:.0} s)",
-                p.found, p.expected, p.elapsed_seconds
+                "\r{}: {} / {} ({:.0} s)",
+                p.stage.label(),
+                p.found,
+                p.expected,
+                p.elapsed_seconds
             );
             let _ = std::io::stderr().flush();
         }

@@ -19,7 +19,9 @@ pub mod sparse_ops;
 pub mod synthesis;
 
 pub use complex_modes::{complex_modes, project, projected_modes, ComplexMode, ComplexModes};
-pub use real_modes::{real_modes, real_modes_with_progress, Progress, RealModeSettings, RealModes};
+pub use real_modes::{
+    real_modes, real_modes_with_progress, Progress, ProgressStage, RealModeSettings, RealModes,
+};
 
 /// Why an eigen solve failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -146,15 +146,37 @@ pub fn real_modes(
     real_modes_with_progress(system, settings, &mut |_| {})
 }
 
-/// Progress of a real-mode extraction, reported after every shift.
+/// Progress of a long solve: of a real-mode extraction, reported after every shift, or of a
+/// substructured track's reduction, after every substructure.
 #[derive(Debug, Clone, Copy)]
 pub struct Progress {
-    /// Modes found so far.
+    /// What is counted.
+    pub stage: ProgressStage,
+    /// Done so far (modes found, or substructures reduced).
     pub found: usize,
-    /// Modes in the interval (Sturm count).
+    /// In all (the Sturm count of the interval, or the substructures).
     pub expected: usize,
-    /// Seconds since the start.
+    /// Seconds since the start of the stage.
     pub elapsed_seconds: f64,
+}
+
+/// What a [`Progress`] report counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProgressStage {
+    /// Real modes found, of the Sturm count in the interval.
+    RealModes,
+    /// Track substructures reduced by Craig–Bampton (`real_modes = "substructured"`), of all.
+    TrackSubstructures,
+}
+
+impl ProgressStage {
+    /// A name for reports: "real modes", "track substructures".
+    pub fn label(self) -> &'static str {
+        match self {
+            ProgressStage::RealModes => "real modes",
+            ProgressStage::TrackSubstructures => "track substructures",
+        }
+    }
 }
 
 /// [`real_modes`], calling `progress` after each shift (for progress bars on long solves).
@@ -242,6 +264,7 @@ pub fn real_modes_with_progress(
         let found_here = run.values.len();
         let pending = run.pending;
         progress(Progress {
+            stage: ProgressStage::RealModes,
             found: locked_values.len() + found_here,
             expected,
             elapsed_seconds: start.elapsed().as_secs_f64(),

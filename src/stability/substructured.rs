@@ -35,7 +35,9 @@ use crate::eigen::craig_bampton::{pseudo_dofs, CraigBampton};
 use crate::eigen::factor::PencilAnalysis;
 use crate::eigen::residual_modes::{ResidualLoad, ResidualModes};
 use crate::eigen::synthesis::sub_system;
-use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
+use crate::eigen::{
+    project, real_modes_with_progress, Progress, ProgressStage, RealModeSettings, RealModes,
+};
 use crate::fe::point::AttachmentPoint;
 use crate::fe::SystemMatrices;
 
@@ -225,7 +227,14 @@ pub fn substructured_modes(
         settings.residual_depth,
         settings.keep_shapes,
         &extras,
-        &mut |_| {},
+        &mut |p| {
+            progress(Progress {
+                stage: ProgressStage::TrackSubstructures,
+                found: p.done,
+                expected: p.total,
+                elapsed_seconds: p.elapsed_seconds,
+            })
+        },
     )
     .map_err(|e| format!("track substructures: {e}"))?;
     drop(track);

@@ -124,6 +124,7 @@ pub fn synthesized_modes(
             None => {
                 let mut cumulative = |p: Progress| {
                     progress(Progress {
+                        stage: p.stage,
                         found: modes_before + p.found,
                         expected: modes_before + p.expected,
                         elapsed_seconds: start.elapsed().as_secs_f64(),
