@@ -12,7 +12,6 @@
 //! the full run uses the default model and all nine cases (one model each, in parallel).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use corrugation::stability::plot::{damping_panels_svg, Panel};
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport};
@@ -36,27 +35,9 @@ const FIG6: [(&str, f64, f64, &str); 9] = [
     ("6i", 35.83, 1.54, "two (low rail)"),
 ];
 
-/// The small model of the tests and `--quick` runs.
-fn quick_config() -> StabilityConfig {
-    let mut c = StabilityConfig::default();
-    c.track.track_length_m = 2.4;
-    c.rail_mesh.fine_length_m = 0.05;
-    c.rail_mesh.coarse_length_m = 0.15;
-    c.wheelset.n_theta = 16;
-    c.wheelset.element_size_m = 0.04;
-    c.wheelset.axle_element_length_m = 0.1;
-    c.solver.f_max_hz = 1000.0;
-    c.solver.f_extract_hz = 1500.0;
-    c
-}
-
-fn out_dir(args: &[String], name: &str) -> PathBuf {
-    args.iter()
-        .position(|a| a == "--out")
-        .and_then(|i| args.get(i + 1))
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("target/examples-out").join(name))
-}
+#[path = "common/study.rs"]
+mod study;
+use study::{out_dir, quick_config};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
