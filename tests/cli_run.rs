@@ -4,6 +4,8 @@
 //! anywhere exits 2 with one line. The FMU route is compared with the in-process route in
 //! fmu/tests/run.rs, where cargo builds the FMU's cdylib for the test.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -24,10 +26,7 @@ fn temp_file(name: &str, text: &str) -> PathBuf {
 
 /// The small model of the FMU and stability tests (a few seconds per solve).
 fn small_config() -> PathBuf {
-    temp_file(
-        "small.toml",
-        "[track]\ntrack_length_m = 2.4\n[rail_mesh]\nfine_length_m = 0.05\ncoarse_length_m = 0.15\n[wheelset]\nn_theta = 16\nelement_size_m = 0.04\naxle_element_length_m = 0.1\n[solver]\nf_max_hz = 1000.0\nf_extract_hz = 1500.0\n",
-    )
+    temp_file("small.toml", common::SMALL_CONFIG)
 }
 
 fn json_of(args: &[&str]) -> Value {

@@ -1,6 +1,8 @@
 //! `corrugation stability`: bad input exits 2 with one line before any solve; a small
 //! configuration runs end to end with the JSON contract keys (DESIGN.md §7).
 
+mod common;
+
 use std::process::Command;
 
 fn corrugation(args: &[&str]) -> std::process::Output {
@@ -12,11 +14,7 @@ fn corrugation(args: &[&str]) -> std::process::Output {
 
 fn small_config() -> std::path::PathBuf {
     let path = std::env::temp_dir().join(format!("corrugation-small-{}.toml", std::process::id()));
-    std::fs::write(
-        &path,
-        "[track]\ntrack_length_m = 2.4\n[rail_mesh]\nfine_length_m = 0.05\ncoarse_length_m = 0.15\n[wheelset]\nn_theta = 16\nelement_size_m = 0.04\naxle_element_length_m = 0.1\n[solver]\nf_max_hz = 1000.0\nf_extract_hz = 1500.0\n",
-    )
-    .unwrap();
+    std::fs::write(&path, common::SMALL_CONFIG).unwrap();
     path
 }
 

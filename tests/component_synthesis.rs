@@ -2,6 +2,8 @@
 //! springs against the dense solution of the joined system; the wheelset–track model against
 //! the whole-model Lanczos; the disk cache of component modes (round trip, key, corruption).
 
+mod common;
+
 use corrugation::eigen::dense::generalized_symmetric;
 use corrugation::eigen::mode_cache;
 use corrugation::eigen::residual_modes::ResidualLoad;
@@ -178,24 +180,7 @@ fn synthesis_of_joined_networks_matches_the_dense_solution() {
 }
 
 fn small_config(method: RealModeMethod) -> StabilityConfig {
-    let mut config = StabilityConfig::from_toml_str(
-        r#"
-        [track]
-        track_length_m = 2.4
-        [rail_mesh]
-        fine_length_m = 0.05
-        coarse_length_m = 0.15
-        [wheelset]
-        n_theta = 16
-        element_size_m = 0.04
-        axle_element_length_m = 0.1
-        [solver]
-        f_max_hz = 1000.0
-        f_extract_hz = 1500.0
-        component_cache = false
-    "#,
-    )
-    .unwrap();
+    let mut config = common::small_config("component_cache = false\n");
     config.solver.real_modes = method;
     config
 }

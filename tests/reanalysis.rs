@@ -1,6 +1,8 @@
 //! The low-rank friction re-analysis (issue 7, target 2) against the dense solve, and the
 //! reduced share scope of FMU steps and sweep points, on the small test model.
 
+mod common;
+
 use corrugation::stability::config::ComplexModeMethod;
 use corrugation::stability::{
     ModeReport, OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
@@ -8,10 +10,7 @@ use corrugation::stability::{
 use faer::c64;
 
 fn small_config() -> StabilityConfig {
-    StabilityConfig::from_toml_str(
-        "[track]\ntrack_length_m = 2.4\n[rail_mesh]\nfine_length_m = 0.05\ncoarse_length_m = 0.15\n[wheelset]\nn_theta = 16\nelement_size_m = 0.04\naxle_element_length_m = 0.1\n[solver]\nf_max_hz = 1000.0\nf_extract_hz = 1500.0\n",
-    )
-    .expect("valid configuration")
+    common::small_config("")
 }
 
 /// Friction states: μ (0 included), traction angles 0–90°, both longitudinal signs.

@@ -2,24 +2,12 @@
 //! friction drives the instability, the traction angle weakens it, and the model is mirror
 //! symmetric. Paper-size results are in docs/paper-comparison.md.
 
+mod common;
+
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport};
 
 fn small_config() -> StabilityConfig {
-    let text = r#"
-        [track]
-        track_length_m = 2.4
-        [rail_mesh]
-        fine_length_m = 0.05
-        coarse_length_m = 0.15
-        [wheelset]
-        n_theta = 16
-        element_size_m = 0.04
-        axle_element_length_m = 0.1
-        [solver]
-        f_max_hz = 1000.0
-        f_extract_hz = 1500.0
-    "#;
-    StabilityConfig::from_toml_str(text).expect("valid configuration")
+    common::small_config("")
 }
 
 fn least(report: &StabilityReport) -> f64 {

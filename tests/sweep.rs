@@ -2,14 +2,14 @@
 //! Cartesian order, resume after an interruption (byte-identical CSV), friction-only points on
 //! one model, the curving front end, and bad input (exit 2, one line).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use corrugation::sweep::spec::{parse_range, parse_values, product_len, product_point};
 use corrugation::sweep::{parse_spec, parse_specs, Param};
-
-const SMALL: &str = "[track]\ntrack_length_m = 2.4\n[rail_mesh]\nfine_length_m = 0.05\ncoarse_length_m = 0.15\n[wheelset]\nn_theta = 16\nelement_size_m = 0.04\naxle_element_length_m = 0.1\n[solver]\nf_max_hz = 1000.0\nf_extract_hz = 1500.0\n";
 
 fn corrugation(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_corrugation"))
@@ -22,7 +22,7 @@ fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("corrugation-sweep-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("small.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("small.toml"), common::SMALL_CONFIG).unwrap();
     dir
 }
 
@@ -203,7 +203,7 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
 
     // Another configuration with the same header is refused, not mixed in.
     let other = dir.join("other.toml");
-    std::fs::write(&other, SMALL.replace("2.4", "3.0")).unwrap();
+    std::fs::write(&other, common::SMALL_CONFIG.replace("2.4", "3.0")).unwrap();
     let mut a = args(&full);
     a[4] = s(&other).to_string();
     let out = corrugation(&a.iter().map(String::as_str).collect::<Vec<_>>());
