@@ -78,8 +78,11 @@ fn main() {
     let start = Instant::now();
     let prepared = PreparedAnalysis::new(&config, &op, &mut |p| {
         eprintln!(
-            "  reduced model: {} / {} modes, {:.0} s",
-            p.found, p.expected, p.elapsed_seconds
+            "  {}: {} / {}, {:.0} s",
+            p.stage.label(),
+            p.found,
+            p.expected,
+            p.elapsed_seconds
         )
     })
     .unwrap_or_else(|e| {
