@@ -324,10 +324,18 @@ impl Diagonalised {
         let pairs = secular.eigenpairs(&requests, &values, &inverses, &|y| {
             self.decomposition_error(y)
         });
+        // A NaN residual counts as the worst (f64::max would drop it).
         let worst = pairs
             .iter()
             .filter_map(|pair| pair.residual)
             .map(|[similar, bound]| similar / self.spectral_radius + bound)
+            .map(|residual| {
+                if residual.is_nan() {
+                    f64::INFINITY
+                } else {
+                    residual
+                }
+            })
             .fold(0.0, f64::max);
         let mut y = Mat::<c64>::zeros(n, vector_indices.len());
         let mut couplings = Mat::<c64>::zeros(r, vector_indices.len());
@@ -587,6 +595,18 @@ mod tests {
     /// the four rigid ones moved, two still at zero.
     #[test]
     fn update_reaching_free_rigid_modes_matches_the_dense_solve() {
+        rigid_update_matches_the_dense_solve(1.0);
+    }
+
+    #[test]
+    fn update_reaching_only_free_rigid_modes_matches_the_dense_solve() {
+        // No chain mass in g or h: every pole is deflated, only the rigid modes move.
+        rigid_update_matches_the_dense_solve(0.0);
+    }
+
+    /// A damped chain beside two free masses, updated by a spring along g and friction along
+    /// h that reach the free masses, and the chain with weight `chain_weight`.
+    fn rigid_update_matches_the_dense_solve(chain_weight: f64) {
         let (chain, rigid) = (8, 2);
         let n = chain + rigid;
         let (k, c) = damped_chain(chain, n, |i| 30.0 + 5.0 * i as f64);
@@ -595,10 +615,10 @@ mod tests {
         // The spring joins chain mass 3 to the first free mass along g; friction pushes the
         // chain and the second free mass along h.
         let mut g = vec![0.0; n];
-        g[3] = 1.0;
+        g[3] = chain_weight;
         g[chain] = -0.7;
         let mut h = vec![0.0; n];
-        h[5] = 1.0;
+        h[5] = chain_weight;
         h[chain + 1] = 0.4;
         let a: Vec<f64> = (0..n).map(|i| 1.5e6 * g[i] + 0.8e6 * h[i]).collect();
         let column = companion.stiffness_column(&a);

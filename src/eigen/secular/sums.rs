@@ -138,6 +138,28 @@ impl GroupedTerms {
     /// pair sums when the current eigenvalues are given (`roots`, from [`Self::roots`]).
     pub(super) fn sums(&self, requests: &[(usize, c64)], roots: Option<&GroupValues>) -> Vec<Sums> {
         let (count, rr) = (self.padded, self.rank * self.rank);
+        if count == 0 {
+            // No active pole: A = I, A' = 0.
+            return requests
+                .iter()
+                .map(|_| Sums {
+                    a: (0..rr)
+                        .map(|e| {
+                            c64::new(
+                                if e / self.rank == e % self.rank {
+                                    1.0
+                                } else {
+                                    0.0
+                                },
+                                0.0,
+                            )
+                        })
+                        .collect(),
+                    da: vec![c64::new(0.0, 0.0); rr],
+                    pair: c64::new(0.0, 0.0),
+                })
+                .collect();
+        }
         let mut coefficients = vec![0.0; 8 * count * requests.len()];
         let pairs: Vec<c64> = requests
             .iter()

@@ -104,10 +104,7 @@ impl Secular<'_> {
     fn residual(&self, y: &[c64], s: &[c64], lambda: c64) -> f64 {
         let r = self.rank;
         let mut wy: Vec<c64> = (0..r)
-            .map(|a| {
-                let column = self.w_tilde.col(a).try_as_col_major().expect("contiguous");
-                column.as_slice().iter().zip(y).map(|(w, y)| w * y).sum()
-            })
+            .map(|a| self.w_tilde.col(a).iter().zip(y).map(|(w, y)| w * y).sum())
             .collect();
         let mut mismatch = 0.0;
         if let Some(rigid) = &self.rigid {
@@ -132,8 +129,7 @@ impl Secular<'_> {
     /// out += Ũ x for one small x (r), by columns of Ũ.
     fn times_u_tilde(&self, x: &[c64], out: &mut [c64]) {
         for (b, xb) in x.iter().enumerate() {
-            let column = self.u_tilde.col(b).try_as_col_major().expect("contiguous");
-            for (o, u) in out.iter_mut().zip(column.as_slice()) {
+            for (o, u) in out.iter_mut().zip(self.u_tilde.col(b).iter()) {
                 *o += u * xb;
             }
         }
