@@ -76,19 +76,11 @@ fn main() {
     let op = OperatingPoint::paper_fig4();
     reset_peak_memory();
     let start = Instant::now();
-    let prepared = PreparedAnalysis::new(&config, &op, &mut |p| {
-        eprintln!(
-            "  {}: {} / {}, {:.0} s",
-            p.stage.label(),
-            p.found,
-            p.expected,
-            p.elapsed_seconds
-        )
-    })
-    .unwrap_or_else(|e| {
-        eprintln!("analysis: {e}");
-        std::process::exit(1)
-    });
+    let prepared =
+        PreparedAnalysis::new(&config, &op, &mut |p| eprintln!("  {p}")).unwrap_or_else(|e| {
+            eprintln!("analysis: {e}");
+            std::process::exit(1)
+        });
     let prepared_s = start.elapsed().as_secs_f64();
     let report = prepared
         .analyse_with(config.mu, &op, ShareScope::AllModes)

@@ -314,15 +314,7 @@ impl Model {
             );
         } else {
             events("building the model and extracting its real modes (configuration changed, or a contact moved off its prepared mesh nodes)");
-            let mut progress = |p: corrugation::eigen::Progress| {
-                events(&format!(
-                    "{}: {} of {} after {:.1} s",
-                    p.stage.label(),
-                    p.found,
-                    p.expected,
-                    p.elapsed_seconds
-                ))
-            };
+            let mut progress = |p: corrugation::eigen::Progress| events(&p.to_string());
             self.prepared = None;
             self.prepared = Some(PreparedAnalysis::new(config, op, &mut progress)?);
         }

@@ -124,13 +124,7 @@ pub fn progress_on_stderr(started: std::time::Instant) -> impl FnMut(crate::eige
                 eprintln!();
             }
             last_stage = Some(p.stage);
-            eprint!(
-                "\r{}: {} / {} ({:.0} s)",
-                p.stage.label(),
-                p.found,
-                p.expected,
-                p.elapsed_seconds
-            );
+            eprint!("\r{p}");
             let _ = std::io::stderr().flush();
         }
     }

@@ -179,6 +179,20 @@ impl ProgressStage {
     }
 }
 
+impl std::fmt::Display for Progress {
+    /// `real modes: 125 / 400 (8 s)`, `track substructures: 4 / 11 (212 s)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: {} / {} ({:.0} s)",
+            self.stage.label(),
+            self.found,
+            self.expected,
+            self.elapsed_seconds
+        )
+    }
+}
+
 /// [`real_modes`], calling `progress` after each shift (for progress bars on long solves).
 pub fn real_modes_with_progress(
     system: &SystemMatrices,

@@ -296,7 +296,6 @@ impl PreparedAnalysis {
             None => matmat(a, phi),
         };
         let mass_phi = times_phi(&basis_system.mass);
-        let projected_mass = phi.transpose() * &mass_phi;
         let rows = BasisRows {
             system: &system,
             substructured: substructured.as_deref(),
@@ -322,7 +321,7 @@ impl PreparedAnalysis {
                 .iter()
                 .map(|c| c.normal_stiffness_n_per_m)
                 .collect(),
-            mass: projected_mass,
+            mass: phi.transpose() * &mass_phi,
             damping,
             stiffness: phi.transpose() * times_phi(&basis_system.stiffness),
             normals,

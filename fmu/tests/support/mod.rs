@@ -7,21 +7,11 @@ use std::path::{Path, PathBuf};
 
 use corrugation::fmi::package::CDYLIB_FILE_NAME;
 
-/// The small configuration of the FMU tests (2.4 m of track, a coarse wheelset).
-pub const SMALL_CONFIG: &str = "\
-[track]
-track_length_m = 2.4
-[rail_mesh]
-fine_length_m = 0.05
-coarse_length_m = 0.15
-[wheelset]
-n_theta = 16
-element_size_m = 0.04
-axle_element_length_m = 0.1
-[solver]
-f_max_hz = 1000.0
-f_extract_hz = 1500.0
-";
+/// The small configuration (2.4 m of track, a coarse wheelset), shared with the main
+/// crate's integration tests.
+#[path = "../../../tests/common/mod.rs"]
+mod common;
+pub use common::SMALL_CONFIG;
 
 /// The workspace root (the parent of fmu/).
 pub fn workspace_root() -> PathBuf {

@@ -23,10 +23,9 @@ pub(super) struct Kernel<'a, const WITH_ROOTS: bool> {
     pub(super) second_dropped: &'a [f64],
     /// λ (re, im).
     pub(super) lambda: (f64, f64),
-    /// The group whose pole is taken out (any value past the groups for none), and whether
-    /// it is its first member.
-    pub(super) own: f64,
-    pub(super) own_first: bool,
+    /// The group whose first, and whose second, pole is taken out (−1 for none).
+    pub(super) own_first: f64,
+    pub(super) own_second: f64,
     /// The eight runs of coefficients, one after the other, each as long as the groups.
     pub(super) block: &'a mut [f64],
 }
@@ -63,16 +62,16 @@ impl<const WITH_ROOTS: bool> WithSimd for Kernel<'_, WITH_ROOTS> {
             simd.splat_f64s(self.lambda.0),
             simd.splat_f64s(self.lambda.1),
         );
-        let own = simd.splat_f64s(self.own);
-        let own_first = simd.splat_f64s(if self.own_first { 1.0 } else { 0.0 });
+        let (own_first, own_second) = (
+            simd.splat_f64s(self.own_first),
+            simd.splat_f64s(self.own_second),
+        );
         let mut pair = (zero, zero);
         for c in 0..index.len() {
-            let is_own = simd.equal_f64s(index[c], own);
-            let first_is_own = simd.equal_f64s(own_first, one);
-            let skip_first = simd.and_m64s(is_own, first_is_own);
+            let skip_first = simd.equal_f64s(index[c], own_first);
             let skip_second = simd.or_m64s(
                 simd.equal_f64s(second_dropped[c], one),
-                simd.and_m64s(is_own, simd.equal_f64s(own_first, zero)),
+                simd.equal_f64s(index[c], own_second),
             );
             let (p, first_pair) = reciprocal::<S, WITH_ROOTS>(
                 simd,

@@ -138,52 +138,34 @@ impl GroupedTerms {
     /// pair sums when the current eigenvalues are given (`roots`, from [`Self::roots`]).
     pub(super) fn sums(&self, requests: &[(usize, c64)], roots: Option<&GroupValues>) -> Vec<Sums> {
         let (count, rr) = (self.padded, self.rank * self.rank);
-        if count == 0 {
-            // No active pole: A = I, A' = 0.
-            return requests
+        // Without active poles (only free rigid modes move) A = I, A' = 0, no pair terms.
+        let mut pairs = vec![c64::new(0.0, 0.0); requests.len()];
+        let mut products = Mat::<f64>::zeros(4 * requests.len(), rr);
+        if count > 0 {
+            let mut coefficients = vec![0.0; 8 * count * requests.len()];
+            for ((&(i, lambda), block), pair) in requests
                 .iter()
-                .map(|_| Sums {
-                    a: (0..rr)
-                        .map(|e| {
-                            c64::new(
-                                if e / self.rank == e % self.rank {
-                                    1.0
-                                } else {
-                                    0.0
-                                },
-                                0.0,
-                            )
-                        })
-                        .collect(),
-                    da: vec![c64::new(0.0, 0.0); rr],
-                    pair: c64::new(0.0, 0.0),
-                })
-                .collect();
-        }
-        let mut coefficients = vec![0.0; 8 * count * requests.len()];
-        let pairs: Vec<c64> = requests
-            .iter()
-            .zip(coefficients.chunks_exact_mut(8 * count))
-            .map(|(&(i, lambda), block)| {
+                .zip(coefficients.chunks_exact_mut(8 * count))
+                .zip(&mut pairs)
+            {
                 let own = self.group_of.get(i).copied().unwrap_or(NO_POLE);
                 let own_first = own != NO_POLE && self.first[own] == i;
-                match roots {
+                *pair = match roots {
                     Some(roots) => self.coefficients::<true>(lambda, own, own_first, roots, block),
                     None => self.coefficients::<false>(lambda, own, own_first, &self.poles, block),
-                }
-            })
-            .collect();
-        let coefficients =
-            MatRef::from_column_major_slice(&coefficients, 2 * count, 4 * requests.len());
-        let mut products = Mat::<f64>::zeros(4 * requests.len(), rr);
-        matmul(
-            products.as_mut(),
-            Accum::Replace,
-            coefficients.transpose(),
-            self.terms.as_ref(),
-            1.0,
-            Par::Seq,
-        );
+                };
+            }
+            let coefficients =
+                MatRef::from_column_major_slice(&coefficients, 2 * count, 4 * requests.len());
+            matmul(
+                products.as_mut(),
+                Accum::Replace,
+                coefficients.transpose(),
+                self.terms.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+        }
         pairs
             .into_iter()
             .enumerate()
@@ -214,14 +196,15 @@ impl GroupedTerms {
         roots: &GroupValues,
         block: &mut [f64],
     ) -> c64 {
+        let own = if own < self.padded { own as f64 } else { -1.0 };
         let (re, im) = self.arch.dispatch(Kernel::<WITH_ROOTS> {
             poles: self.poles.runs(),
             roots: roots.runs(),
             index: &self.index,
             second_dropped: &self.second_dropped,
             lambda: (lambda.re, lambda.im),
-            own: if own < self.padded { own as f64 } else { -1.0 },
-            own_first,
+            own_first: if own_first { own } else { -1.0 },
+            own_second: if own_first { -1.0 } else { own },
             block,
         });
         c64::new(re, im)

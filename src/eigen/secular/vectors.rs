@@ -47,13 +47,13 @@ impl Secular<'_> {
         requests
             .par_iter()
             .map_init(
-                || vec![c64::new(0.0, 0.0); n],
-                |y, request| {
+                || (vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n]),
+                |(y, scratch), request| {
                     let (i, lambda) = (request.index, values[request.index]);
                     let coupling = self.eigenvector(i, lambda, inverses[i].as_deref(), y);
                     let residual = request
                         .check
-                        .then(|| [self.residual(y, &coupling, lambda), bound(y)]);
+                        .then(|| [self.residual(y, &coupling, lambda, scratch), bound(y)]);
                     Eigenpair {
                         y: request.keep.then(|| y.clone()),
                         coupling,
@@ -89,7 +89,7 @@ impl Secular<'_> {
                     *y = if self.deflated[k] {
                         c64::new(0.0, 0.0)
                     } else {
-                        -*y * reciprocal(d - lambda)
+                        -*y / (d - lambda)
                     };
                 }
                 s
@@ -100,8 +100,9 @@ impl Secular<'_> {
         coupling
     }
 
-    /// The residual of y with coupling s at λ (see the module documentation).
-    fn residual(&self, y: &[c64], s: &[c64], lambda: c64) -> f64 {
+    /// The residual of y with coupling s at λ (see the module documentation); `uw` is a
+    /// buffer of n.
+    fn residual(&self, y: &[c64], s: &[c64], lambda: c64, uw: &mut [c64]) -> f64 {
         let r = self.rank;
         let mut wy: Vec<c64> = (0..r)
             .map(|a| self.w_tilde.col(a).iter().zip(y).map(|(w, y)| w * y).sum())
@@ -115,10 +116,10 @@ impl Secular<'_> {
                 mismatch += (wy[a] - s[a]).norm_sqr();
             }
         }
-        let mut uw = vec![c64::new(0.0, 0.0); y.len()];
-        self.times_u_tilde(&wy, &mut uw);
+        uw.fill(c64::new(0.0, 0.0));
+        self.times_u_tilde(&wy, uw);
         let residual: f64 = (self.poles.iter().zip(y))
-            .zip(&uw)
+            .zip(uw.iter())
             .map(|((d, y), uw)| ((d - lambda) * y + uw).norm_sqr())
             .sum();
         let norm = y.iter().map(|v| v.norm_sqr()).sum::<f64>();
@@ -134,10 +135,4 @@ impl Secular<'_> {
             }
         }
     }
-}
-
-/// 1/z as conj(z)/|z|² (one real division).
-fn reciprocal(z: c64) -> c64 {
-    let scale = 1.0 / z.norm_sqr();
-    c64::new(z.re * scale, -z.im * scale)
 }
