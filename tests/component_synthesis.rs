@@ -268,3 +268,60 @@ fn the_mode_cache_round_trips_and_rejects_what_does_not_fit() {
     assert!(mode_cache::load(&dir, &key, &system, 1e-8).is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 22: a flipped bit anywhere in a cache file (the mode count's high bits once made
+/// `decode` overflow and panic; a low bit of a shape once moved ξ by 3e-8 unnoticed) is a
+/// miss: `load` returns nothing and removes the file, and the next store is read back intact.
+#[test]
+fn a_damaged_cache_file_is_a_miss_never_a_panic_or_another_mode() {
+    let (system, _, _, _) = joined_networks(12);
+    let settings = RealModeSettings {
+        max_frequency_hz: 200.0,
+        ..RealModeSettings::default()
+    };
+    let modes = real_modes(&system, &settings).unwrap();
+    let dir = std::env::temp_dir().join(format!("corrugation-cache-flip-{}", std::process::id()));
+    let key = mode_cache::cache_key(&system, &settings);
+    let path = dir.join(format!("{key}.modes"));
+    mode_cache::store(&dir, &key, &modes).unwrap();
+    let good = std::fs::read(&path).unwrap();
+    let header_bits = 8 * 40;
+    let bits = (0..header_bits).chain((header_bits..8 * good.len()).step_by(13));
+    let mut tried = 0;
+    for bit in bits.chain([8 * good.len() - 1]) {
+        let mut bad = good.clone();
+        bad[bit / 8] ^= 1 << (bit % 8);
+        std::fs::write(&path, &bad).unwrap();
+        assert!(
+            mode_cache::load(&dir, &key, &system, 1e-8).is_none(),
+            "bit {bit} flipped was accepted"
+        );
+        assert!(!path.exists(), "the damaged file (bit {bit}) is removed");
+        tried += 1;
+    }
+    assert!(tried > 400, "{tried} flips tried");
+    for length in [0, 3, 8, 47, good.len() - 4, good.len() - 1] {
+        std::fs::write(&path, &good[..length]).unwrap();
+        assert!(mode_cache::load(&dir, &key, &system, 1e-8).is_none());
+    }
+    let mut longer = good.clone();
+    longer.push(0);
+    std::fs::write(&path, &longer).unwrap();
+    assert!(mode_cache::load(&dir, &key, &system, 1e-8).is_none());
+
+    // Writers on four threads at once leave one whole file and no temporary ones.
+    std::thread::scope(|scope| {
+        for _ in 0..4 {
+            scope.spawn(|| mode_cache::store(&dir, &key, &modes).unwrap());
+        }
+    });
+    let loaded = mode_cache::load(&dir, &key, &system, 1e-8).expect("the rewritten file loads");
+    assert_eq!(loaded.shapes, modes.shapes, "bit-identical shapes");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

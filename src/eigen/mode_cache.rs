@@ -4,8 +4,16 @@
 //! and this crate's version, so a changed model or solver can only miss. A hit is not trusted
 //! blindly either: before use, every cached mode's residual ‖Kφ − λMφ‖ is recomputed on the
 //! current matrices and the inertia of K − ω_max² M is compared with the cached count; a
-//! cached set that fails either check is discarded and recomputed. Files are written to a
-//! temporary name and renamed, so concurrent writers never leave a torn file.
+//! cached set that fails either check is discarded and recomputed.
+//!
+//! File layout (little-endian): the magic `CORRMOD2`; n, m, the Sturm count and the factor's
+//! non-zeros as u64; the two Sturm shifts, m eigenvalues, m residuals and the n × m shapes
+//! (column-major) as f64; last, the CRC-32 (IEEE) of everything before it as u32. Decoding
+//! checks the length with checked arithmetic before it allocates and the CRC before it trusts
+//! a value, so a damaged file (a flipped bit anywhere, a truncation) is a miss, deleted and
+//! recomputed — never a panic, never a silently different mode. Files are written to a
+//! temporary name unique to the process, thread and call, and renamed, so concurrent writers
+//! never leave a torn file.
 
 use std::fs;
 use std::hash::Hasher;
@@ -20,7 +28,10 @@ use super::real_modes::{RealModeSettings, RealModes, SturmCheck};
 use super::sparse_ops::{matvec, norm};
 use crate::fe::SystemMatrices;
 
-const MAGIC: &[u8; 8] = b"CORRMOD1";
+const MAGIC: &[u8; 8] = b"CORRMOD2";
+
+/// Bytes of the trailing CRC-32.
+const CHECKSUM_BYTES: usize = 4;
 
 /// The default cache folder: `$CORRUGATION_CACHE_DIR`, else `$XDG_CACHE_HOME/corrugation`,
 /// else `$HOME/.cache/corrugation`; `None` when none is set.
@@ -105,13 +116,37 @@ pub fn load(dir: &Path, key: &str, system: &SystemMatrices, tolerance: f64) -> O
 /// failed store costs only a recomputation next time).
 pub fn store(dir: &Path, key: &str, modes: &RealModes) -> std::io::Result<()> {
     fs::create_dir_all(dir)?;
-    let tmp = dir.join(format!("{key}.{}.tmp", std::process::id()));
-    {
-        let mut file = std::io::BufWriter::new(fs::File::create(&tmp)?);
+    let tmp = dir.join(unique_temporary_name(key));
+    let written = (|| {
+        let mut file = fs::File::create_new(&tmp)?;
         file.write_all(&encode(modes))?;
-        file.flush()?;
+        file.sync_all()
+    })();
+    let result = written.and_then(|()| fs::rename(&tmp, dir.join(format!("{key}.modes"))));
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
     }
-    fs::rename(&tmp, dir.join(format!("{key}.modes")))
+    result
+}
+
+/// `KEY.PID.THREAD.COUNT.tmp`: no two writers, in one process or several, share a name.
+fn unique_temporary_name(key: &str) -> String {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let count = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let thread = format!("{:?}", std::thread::current().id());
+    let thread: String = thread.chars().filter(char::is_ascii_digit).collect();
+    format!("{key}.{}.{thread}.{count}.tmp", std::process::id())
+}
+
+/// The file's length for n equations and m modes, `None` when it overflows.
+fn encoded_len(n: usize, m: usize) -> Option<usize> {
+    let values = n
+        .checked_mul(m)?
+        .checked_add(m.checked_mul(2)?)?
+        .checked_add(4 + 2)?;
+    values
+        .checked_mul(8)?
+        .checked_add(MAGIC.len() + CHECKSUM_BYTES)
 }
 
 fn encode(modes: &RealModes) -> Vec<u8> {
@@ -136,11 +171,17 @@ fn encode(modes: &RealModes) -> Vec<u8> {
         .copied()
         .chain(columns.map(|(i, k)| modes.shapes[(i, k)]))
         .for_each(|v| out.extend_from_slice(&v.to_le_bytes()));
+    let checksum = crc32fast::hash(&out);
+    out.extend_from_slice(&checksum.to_le_bytes());
     out
 }
 
 fn decode(bytes: &[u8], n_expected: usize) -> Option<RealModes> {
-    let body = bytes.strip_prefix(MAGIC)?;
+    let (content, checksum) = bytes.split_at_checked(bytes.len().checked_sub(CHECKSUM_BYTES)?)?;
+    if crc32fast::hash(content).to_le_bytes() != checksum {
+        return None;
+    }
+    let body = content.strip_prefix(MAGIC)?;
     let word = |i: usize| -> Option<u64> {
         Some(u64::from_le_bytes(
             body.get(8 * i..8 * i + 8)?.try_into().ok()?,
@@ -152,7 +193,7 @@ fn decode(bytes: &[u8], n_expected: usize) -> Option<RealModes> {
         word(2)? as usize,
         word(3)? as usize,
     );
-    if n != n_expected || body.len() != 8 * (4 + 2 + 2 * m + n * m) {
+    if n != n_expected || encoded_len(n, m) != Some(bytes.len()) {
         return None;
     }
     let real = |i: usize| f64::from_bits(word(4 + i).unwrap_or(0));
