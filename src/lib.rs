@@ -8,6 +8,7 @@ pub mod cli;
 pub mod eigen;
 pub mod fe;
 pub mod fmi;
+pub mod machine;
 pub mod mesh;
 pub mod run;
 pub mod stability;

@@ -132,6 +132,7 @@ impl Companion {
         k: MatRef<'_, f64>,
     ) -> Result<Companion, EigenError> {
         let n = m.nrows();
+        check_companion_memory(n)?;
         if [m.ncols(), c.nrows(), c.ncols(), k.nrows(), k.ncols()]
             .iter()
             .any(|&d| d != n)
@@ -202,6 +203,32 @@ impl Companion {
 /// nalgebra's real one ([`real_eigen`]), which keeps the models of the tests and the default
 /// run (orders up to ≈ 850) on the solve their reference numbers were made with.
 pub const COMPLEX_SCHUR_FROM_ORDER: usize = 1000;
+
+/// Dense matrices of the companion order held at once by the solve (A, its Schur form and
+/// vectors, and the complex copies of the blocked path).
+const COMPANION_COPIES: f64 = 6.0;
+
+/// Refuses a companion problem of order 2n whose dense solve cannot fit in the machine's
+/// physical memory (8 bytes × (2n)² × [`COMPANION_COPIES`]).
+fn check_companion_memory(n: usize) -> Result<(), EigenError> {
+    let Some(limit) = crate::machine::physical_memory_bytes() else {
+        return Ok(());
+    };
+    let order = 2.0 * n as f64;
+    let bytes = 8.0 * order * order * COMPANION_COPIES;
+    if bytes <= limit {
+        return Ok(());
+    }
+    let gib = |b: f64| b / (1024.0 * 1024.0 * 1024.0);
+    Err(EigenError::Input(format!(
+        "the projected problem has {n} coordinates; its dense companion solve (order {}) \
+         needs {:.1} GiB and the machine has {:.1} GiB: lower f_extract_hz or \
+         component_cutoff_factor",
+        2 * n,
+        gib(bytes),
+        gib(limit)
+    )))
+}
 
 /// Solves the companion problem of (M, C, K) densely; mode shapes are the coordinates.
 pub fn companion_modes(

@@ -70,6 +70,36 @@ impl Default for RealModeSettings {
     }
 }
 
+impl RealModeSettings {
+    /// Checks the convergence tolerances and the seed-independent counts: a NaN or negative
+    /// tolerance would never be met and stall the extraction.
+    pub fn validate_tolerances(&self) -> Result<(), String> {
+        let tolerances = [
+            ("ritz_tolerance", self.ritz_tolerance, 1e-3),
+            ("residual_tolerance", self.residual_tolerance, 1e-2),
+        ];
+        for (name, value, largest) in tolerances {
+            if !(value > 0.0 && value <= largest) {
+                return Err(format!(
+                    "solver.lanczos.{name} must be in (0, {largest:e}], got {value}"
+                ));
+            }
+        }
+        if self.modes_per_shift == 0
+            || self.max_lanczos_steps < 2
+            || self.block_size == 0
+            || self.block_size > self.max_lanczos_steps
+        {
+            return Err(format!(
+                "solver.lanczos needs modes_per_shift ≥ 1, max_lanczos_steps ≥ 2 and \
+                 1 ≤ block_size ≤ max_lanczos_steps, got {}, {} and {}",
+                self.modes_per_shift, self.max_lanczos_steps, self.block_size
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// One shift of the extraction.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ShiftRecord {
@@ -239,6 +269,7 @@ pub fn real_modes_with_progress(
         });
     }
 
+    check_basis_memory(system.size(), expected, settings)?;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut locked = MBasis::with_capacity(system.size(), expected);
     let mut locked_values: Vec<f64> = Vec::new();
@@ -364,21 +395,42 @@ pub fn real_modes_with_progress(
 /// (0.01 f_max)² below zero).
 const START_SHIFT_FRACTION: f64 = 0.01;
 
+/// Refuses an extraction whose vectors cannot fit in memory: n × (m + max_lanczos_steps + 2 ×
+/// block_size) doubles for the m locked modes, the Krylov basis and the block in flight
+/// (twice, for M times it), against the machine's physical memory.
+fn check_basis_memory(
+    n: usize,
+    modes: usize,
+    settings: &RealModeSettings,
+) -> Result<(), EigenError> {
+    let Some(limit) = crate::machine::physical_memory_bytes() else {
+        return Ok(());
+    };
+    let vectors =
+        modes as f64 + 2.0 * (settings.max_lanczos_steps + 2 * settings.block_size) as f64;
+    let bytes = 8.0 * n as f64 * vectors;
+    if bytes <= limit {
+        return Ok(());
+    }
+    let gib = |b: f64| b / (1024.0 * 1024.0 * 1024.0);
+    Err(EigenError::Input(format!(
+        "the mode extraction needs {:.1} GiB for {modes} modes of {n} equations with \
+         max_lanczos_steps = {} and block_size = {} (the machine has {:.1} GiB): lower \
+         f_extract_hz, component_cutoff_factor or the Lanczos sizes",
+        gib(bytes),
+        settings.max_lanczos_steps,
+        settings.block_size,
+        gib(limit)
+    )))
+}
+
 fn validate(system: &SystemMatrices, settings: &RealModeSettings) -> Result<(), EigenError> {
     if !(settings.max_frequency_hz.is_finite() && settings.max_frequency_hz > 0.0) {
         return Err(EigenError::EmptyInterval {
             max_frequency_hz: settings.max_frequency_hz,
         });
     }
-    if settings.modes_per_shift == 0
-        || settings.max_lanczos_steps < 2
-        || settings.block_size == 0
-        || settings.block_size > settings.max_lanczos_steps
-    {
-        return Err(EigenError::Input(
-            "modes_per_shift must be ≥ 1, max_lanczos_steps ≥ 2 and 1 ≤ block_size ≤ max_lanczos_steps".into(),
-        ));
-    }
+    settings.validate_tolerances().map_err(EigenError::Input)?;
     let mass = &system.mass;
     let (col_ptr, row_idx, values) = (
         mass.symbolic().col_ptr(),

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use corrugation_vehicle::{rail_profile, wheel_profile, Profile};
 
+use super::model_size::ModelSizeEstimate;
 use crate::eigen::RealModeSettings;
 use crate::track::{RailMesh, RailModel, TrackParameters};
 use crate::wheelset::WheelsetSpec;
@@ -69,6 +70,11 @@ pub struct SolverSettings {
     pub complex_modes: ComplexModeMethod,
     /// Lanczos settings (its `max_frequency_hz` is replaced by `f_extract_hz`).
     pub lanczos: RealModeSettings,
+    /// The memory a model may need (GiB); absent: the machine's physical memory. A
+    /// configuration whose model is estimated to need more is refused before it is built
+    /// ([`super::model_size`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_memory_gib: Option<f64>,
 }
 
 /// How the complex modes of the projected friction-coupled problem are found.
@@ -139,6 +145,7 @@ impl Default for SolverSettings {
             component_cache: true,
             complex_modes: ComplexModeMethod::LowRankUpdate,
             lanczos: RealModeSettings::default(),
+            max_memory_gib: None,
         }
     }
 }
@@ -238,6 +245,13 @@ impl StabilityConfig {
                 s.component_cutoff_factor
             ));
         }
+        if !(s.unstable_below.is_finite() && s.unstable_below.abs() < 1.0) {
+            return Err(format!(
+                "unstable_below is a damping ratio and must be finite and between −1 and 1, got {}",
+                s.unstable_below
+            ));
+        }
+        s.lanczos.validate_tolerances()?;
         let sub = &s.substructures;
         if sub.bays == 0 || sub.residual_depth > 4 {
             return Err(format!(
@@ -246,6 +260,16 @@ impl StabilityConfig {
             ));
         }
         self.profiles()?;
-        self.track.validate()
+        self.track.validate()?;
+        self.rail_mesh.validate().map_err(|e| e.to_string())?;
+        self.wheelset.validate().map_err(|e| e.to_string())?;
+        let limit_bytes = match s.max_memory_gib {
+            Some(gib) if gib.is_finite() && gib > 0.0 => gib * 1024.0 * 1024.0 * 1024.0,
+            Some(gib) => {
+                return Err(format!("max_memory_gib must be finite and > 0, got {gib}"));
+            }
+            None => crate::machine::physical_memory_bytes().unwrap_or(f64::INFINITY),
+        };
+        ModelSizeEstimate::of(self)?.check(limit_bytes)
     }
 }

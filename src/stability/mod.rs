@@ -12,6 +12,7 @@ pub mod contact;
 pub mod coupling;
 pub mod curving_point;
 pub mod model;
+pub mod model_size;
 pub mod operating_point;
 pub mod placement;
 pub mod plot;

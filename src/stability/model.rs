@@ -207,11 +207,41 @@ pub fn contact_points(
     let wheel = model
         .point_in_hexahedron(element, tread)
         .map_err(|e| e.to_string())?;
-    Ok(ContactPoints {
-        wheel,
-        rail,
-        gap_m: [tread[1] - rail_at[1], tread[2] - rail_at[2]],
-    })
+    let gap_m = [tread[1] - rail_at[1], tread[2] - rail_at[2]];
+    check_gap(contact, gap_m)?;
+    Ok(ContactPoints { wheel, rail, gap_m })
+}
+
+/// Largest lateral and vertical gap (m) between the meshed wheel and rail contact points that
+/// a wheelset which fits its track leaves: the mesh sits at the nominal height and centred,
+/// so the vertical gap is the rolling-radius change of the contact (a few mm on the tread,
+/// ≈ 15 mm at the flange root), the lateral one the wheelset's displacement (≤ 10 mm before
+/// flange contact).
+const GAP_LIMITS_M: [f64; 2] = [0.025, 0.040];
+
+/// Refuses a contact whose wheel and rail points are too far apart to be joined by a contact
+/// spring: the gauge and the wheelset do not fit (e.g. `gauge_m = 100`).
+fn check_gap(contact: &WheelContact, gap_m: [f64; 2]) -> Result<(), String> {
+    let fits = gap_m
+        .iter()
+        .zip(GAP_LIMITS_M)
+        .all(|(g, limit)| g.abs() <= limit);
+    if fits {
+        return Ok(());
+    }
+    Err(format!(
+        "the {} wheel's contact point is {:.1} mm laterally and {:.1} mm vertically from the \
+         rail's (at most {:.0} and {:.0} mm): the track's gauge_m and the wheelset \
+         (back_to_back_m, the wheel profile, rolling_radius_m) do not fit together",
+        match contact.side {
+            Side::High => "high",
+            Side::Low => "low",
+        },
+        1e3 * gap_m[0],
+        1e3 * gap_m[1],
+        1e3 * GAP_LIMITS_M[0],
+        1e3 * GAP_LIMITS_M[1]
+    ))
 }
 
 /// The contact's point on the rail section (y_s toward the field, z_s up; m).

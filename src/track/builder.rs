@@ -196,7 +196,7 @@ pub fn build_track(
     mesh: &RailMesh,
 ) -> Result<Track, ModelError> {
     params.validate().map_err(ModelError)?;
-    validate_mesh(mesh)?;
+    mesh.validate()?;
     let half = 0.5 * params.track_length_m;
     let sleeper_x = params.sleeper_positions_m();
     let stations = insert_stations(
@@ -233,18 +233,22 @@ pub fn build_track(
     })
 }
 
-fn validate_mesh(mesh: &RailMesh) -> Result<(), ModelError> {
-    let ok = mesh.fine_length_m > 0.0
-        && mesh.coarse_length_m >= mesh.fine_length_m
-        && mesh.growth >= 1.0
-        && mesh.growth.is_finite()
-        && mesh.coarse_length_m.is_finite()
-        && mesh.section_element_m > 0.0
-        && mesh.section_element_m.is_finite();
-    if ok {
-        Ok(())
-    } else {
-        Err(ModelError(format!("rail mesh: need 0 < fine_length_m ≤ coarse_length_m, growth ≥ 1, section_element_m > 0, got {mesh:?}")))
+impl RailMesh {
+    /// Checks the element lengths, the growth and the section's element size.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let mesh = self;
+        let ok = mesh.fine_length_m > 0.0
+            && mesh.coarse_length_m >= mesh.fine_length_m
+            && mesh.growth >= 1.0
+            && mesh.growth.is_finite()
+            && mesh.coarse_length_m.is_finite()
+            && mesh.section_element_m > 0.0
+            && mesh.section_element_m.is_finite();
+        if ok {
+            Ok(())
+        } else {
+            Err(ModelError(format!("rail mesh: need 0 < fine_length_m ≤ coarse_length_m, growth ≥ 1, section_element_m > 0, got {mesh:?}")))
+        }
     }
 }
 

@@ -195,7 +195,8 @@ impl WheelsetSpec {
                 .sum::<f64>())
     }
 
-    fn validate(&self) -> Result<(), ModelError> {
+    /// Checks the segment count, the mesh sizes and the wheel and axle dimensions.
+    pub fn validate(&self) -> Result<(), ModelError> {
         if self.n_theta < 8 || !self.n_theta.is_multiple_of(4) {
             return Err(ModelError(format!(
                 "n_theta = {} must be a multiple of 4 and ≥ 8",

@@ -1,0 +1,113 @@
+//! Issue 22: configurations that once crashed (allocation aborts), hung or answered wrongly
+//! are refused with one line and exit 2, before any mesh is built.
+
+use std::io::Read;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Runs `corrugation stability --config` on `toml`; (exit code, stderr). A run that takes
+/// longer than two minutes is killed and fails the test: these inputs must be refused at once.
+fn stability_with(toml: &str, tag: usize) -> (Option<i32>, String) {
+    let path = std::env::temp_dir().join(format!(
+        "corrugation-bad-config-{}-{tag}.toml",
+        std::process::id()
+    ));
+    std::fs::write(&path, toml).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .args(["stability", "--config"])
+        .arg(&path)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run corrugation");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("{toml:?} ran for two minutes instead of being refused");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut stderr = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut stderr)
+        .unwrap();
+    let _ = std::fs::remove_file(&path);
+    (status.code(), stderr)
+}
+
+#[test]
+fn configurations_too_large_or_meaningless_exit_2_with_one_line() {
+    let cases = [
+        ("[wheelset]\nn_theta = 1000000000\n", "too large"),
+        ("[wheelset]\nelement_size_m = 1e-6\n", "too large"),
+        ("[wheelset]\naxle_element_length_m = 1e-9\n", "too large"),
+        (
+            "[rail_mesh]\nfine_length_m = 1e-9\ncoarse_length_m = 1e-9\n",
+            "too large",
+        ),
+        (
+            "fidelity = \"solid\"\n[rail_mesh]\nsection_element_m = 1e-6\n",
+            "too large",
+        ),
+        ("[track]\ntrack_length_m = 1e9\n", "too large"),
+        (
+            "[track]\nsupport_points_per_sleeper = 1000000000\n",
+            "too large",
+        ),
+        ("[track]\nsleeper_spacing_m = 1e-6\n", "too large"),
+        ("[solver]\nmax_memory_gib = 0.01\n", "too large"),
+        ("[solver]\nmax_memory_gib = -1\n", "max_memory_gib"),
+        ("[solver.lanczos]\nritz_tolerance = nan\n", "ritz_tolerance"),
+        ("[solver.lanczos]\nritz_tolerance = -1\n", "ritz_tolerance"),
+        (
+            "[solver.lanczos]\nresidual_tolerance = 0\n",
+            "residual_tolerance",
+        ),
+        (
+            "[solver.lanczos]\nmax_lanczos_steps = 1000000000\nblock_size = 100000\n",
+            "max_lanczos_steps",
+        ),
+        ("[solver]\nunstable_below = nan\n", "unstable_below"),
+        ("[track]\ngauge_m = 100\n", "gauge_m"),
+    ];
+    for (tag, (toml, expected)) in cases.iter().enumerate() {
+        let (code, stderr) = stability_with(toml, tag);
+        assert_eq!(code, Some(2), "{toml:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{toml:?}: {stderr}");
+        assert!(stderr.contains(expected), "{toml:?}: {stderr}");
+    }
+}
+
+/// The estimate that guards the builders is an estimate of the model they build: within a
+/// factor of two of the built model's equations for the beam and the solid track.
+#[test]
+fn the_size_estimate_is_within_a_factor_two_of_the_built_model() {
+    use corrugation::stability::config::StabilityConfig;
+    use corrugation::stability::model::build_stability_model;
+    use corrugation::stability::model_size::ModelSizeEstimate;
+    use corrugation::stability::operating_point::OperatingPoint;
+    let solid = "fidelity = \"solid\"\n[track]\ntrack_length_m = 2.4\n";
+    for text in ["", solid] {
+        let config = StabilityConfig::from_toml_str(text).unwrap();
+        let estimate = ModelSizeEstimate::of(&config).unwrap();
+        let built = build_stability_model(&config, &OperatingPoint::paper_fig4()).unwrap();
+        let equations = built.model.assemble().unwrap().size() as f64;
+        let ratio = estimate.equations / equations;
+        eprintln!(
+            "{text:?}: estimated {:.0} equations, built {equations}",
+            estimate.equations
+        );
+        assert!(
+            (0.8..2.0).contains(&ratio),
+            "{text:?}: estimated {} equations, built {equations}",
+            estimate.equations
+        );
+    }
+}
