@@ -217,6 +217,14 @@ impl Profile {
                 if vals.len() < 2 {
                     return Err(err(format!("line {}: expected y and z", lineno + 1)));
                 }
+                if !(vals[0].is_finite() && vals[1].is_finite()) {
+                    return Err(err(format!(
+                        "line {}: the point ({}, {}) is not finite",
+                        lineno + 1,
+                        vals[0],
+                        vals[1]
+                    )));
+                }
                 raw.push((vals[0], vals[1]));
                 continue;
             }
@@ -262,7 +270,7 @@ impl Profile {
         let pts: Vec<(f64, f64)> = raw
             .into_iter()
             .filter(|&(y, _)| by.0 >= by.1 || (y >= by.0 && y <= by.1))
-            .filter(|&(y, z)| (bz.0 >= bz.1 || (z >= bz.0 && z <= bz.1)) && y.is_finite())
+            .filter(|&(y, z)| bz.0 >= bz.1 || (z >= bz.0 && z <= bz.1))
             .map(|(y, z)| {
                 let (y, z) = (y + shift_y, z + shift_z);
                 let (y, z) = (c * y - s * z, s * y + c * z);
@@ -271,6 +279,13 @@ impl Profile {
                 (y / len_f, z / len_f)
             })
             .collect();
+        check_width(&pts).map_err(|width| {
+            err(format!(
+                "the profile is {} wide: check units.len.f = {len_f} (length units per metre, \
+                 1000 for points in mm)",
+                format_length(width)
+            ))
+        })?;
         Self::from_points(name, kind, &pts, None)
     }
 
@@ -299,16 +314,28 @@ impl Profile {
                 .map(str::parse::<f64>)
                 .collect();
             match vals {
-                Ok(v) if v.len() >= 2 => pts.push((v[0] * 1e-3, v[1] * 1e-3)),
+                Ok(v) if v.len() >= 2 && v[0].is_finite() && v[1].is_finite() => {
+                    pts.push((v[0] * 1e-3, v[1] * 1e-3))
+                }
                 _ if pts.is_empty() && lineno == 0 => continue,
                 _ => {
                     return Err(VehicleError::Profile {
                         name: name.to_string(),
-                        reason: format!("line {}: expected two numbers y,z (mm)", lineno + 1),
+                        reason: format!(
+                            "line {}: expected two finite numbers y,z (mm)",
+                            lineno + 1
+                        ),
                     })
                 }
             }
         }
+        check_width(&pts).map_err(|width| VehicleError::Profile {
+            name: name.to_string(),
+            reason: format!(
+                "the profile is {} wide: CSV profiles are in millimetres",
+                format_length(width)
+            ),
+        })?;
         Self::from_points(name, kind, &pts, None)
     }
 
@@ -335,6 +362,39 @@ impl Profile {
                 reason: "unknown extension (expected .prw, .prr or .csv)".into(),
             }),
         }
+    }
+}
+
+/// Lateral extent (m) a wheel or rail profile can have: a rail head is ≈ 70 mm wide, a wheel
+/// tread with its flange ≈ 140 mm; outside 5 mm – 1 m the length unit is wrong.
+const PROFILE_WIDTH_RANGE_M: (f64, f64) = (0.005, 1.0);
+
+/// The profile's lateral extent when it is outside [`PROFILE_WIDTH_RANGE_M`] (an empty
+/// profile passes: `from_points` names that).
+fn check_width(points: &[(f64, f64)]) -> std::result::Result<(), f64> {
+    if points.is_empty() {
+        return Ok(());
+    }
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.0), hi.max(p.0))
+        });
+    let width = hi - lo;
+    let (min, max) = PROFILE_WIDTH_RANGE_M;
+    if (min..=max).contains(&width) {
+        Ok(())
+    } else {
+        Err(width)
+    }
+}
+
+/// A length for a message: mm below 10 m, else metres in powers of ten.
+fn format_length(m: f64) -> String {
+    if m.abs() < 10.0 {
+        format!("{:.3} mm", m * 1e3)
+    } else {
+        format!("{m:.3e} m")
     }
 }
 

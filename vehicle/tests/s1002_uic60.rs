@@ -71,3 +71,38 @@ fn profile_errors_are_specific() {
             .is_err()
     );
 }
+
+/// Issue 22: a wrong length unit and a non-finite point are errors that say so, not a
+/// nonsense geometry or a silently dropped point.
+#[test]
+fn wrong_units_and_non_finite_points_are_refused() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/profiles");
+    let text = std::fs::read_to_string(dir.join("MBench_UIC60_v3.prr")).unwrap();
+    assert!(Profile::from_simpack_str("UIC60", &text).is_ok());
+    let declared = "units.len.f    = +1.000000000000000e+03";
+    assert!(text.contains(declared));
+    let units = |factor: &str| text.replace(declared, &format!("units.len.f = {factor}"));
+    for factor in ["1", "1e-300"] {
+        let e = Profile::from_simpack_str("UIC60", &units(factor)).unwrap_err();
+        assert!(e.to_string().contains("units.len.f"), "{factor}: {e}");
+    }
+    let begin = text.find("point.begin").unwrap() + "point.begin".len();
+    let mut with_nan = text.clone();
+    with_nan.insert_str(begin, "\n nan nan\n");
+    let e = Profile::from_simpack_str("UIC60", &with_nan).unwrap_err();
+    assert!(e.to_string().contains("not finite"), "{e}");
+    let e = Profile::from_csv_str(
+        "w",
+        corrugation_vehicle::ProfileKind::Wheel,
+        "0,0\nnan,1\n5,1\n",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("finite"), "{e}");
+    let e = Profile::from_csv_str(
+        "w",
+        corrugation_vehicle::ProfileKind::Wheel,
+        "0,0\n0.01,0.001\n0.02,0.002\n",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("millimetres"), "{e}");
+}
