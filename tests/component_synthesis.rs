@@ -4,10 +4,11 @@
 
 mod common;
 
-use corrugation::eigen::dense::generalized_symmetric;
+use corrugation::eigen::dense_ops::generalized_symmetric;
 use corrugation::eigen::mode_cache;
+use corrugation::eigen::residual_modes::residual_vectors;
 use corrugation::eigen::residual_modes::ResidualLoad;
-use corrugation::eigen::synthesis::{residual_vectors, sub_system, synthesize, ComponentBasis};
+use corrugation::eigen::synthesis::{sub_system, synthesize, ComponentBasis};
 use corrugation::eigen::{real_modes, RealModeSettings};
 use corrugation::fe::discrete::{PointMass, SpringDashpot};
 use corrugation::fe::point::AttachmentPoint;

@@ -2,7 +2,8 @@
 //! SPD pencils (spring–mass networks, with and without rigid-body modes) and small FE models.
 //! Same count of eigenvalues in the interval, relative error < 1e-9.
 
-use corrugation::eigen::dense::{generalized_symmetric, to_dense};
+use corrugation::eigen::dense::to_dense;
+use corrugation::eigen::dense_ops::generalized_symmetric;
 use corrugation::eigen::{real_modes, EigenError, RealModeSettings};
 use corrugation::fe::discrete::{PointMass, SpringDashpot};
 use corrugation::fe::hex8::HexFormulation;

@@ -19,6 +19,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef};
 
+pub use super::complex_schur::is_real;
 use super::complex_schur::real_eigen_by_complex_schur;
 use super::real_modes::RealModes;
 use super::real_schur::real_eigen;
@@ -265,12 +266,6 @@ pub fn companion_modes(
         reduced_size: n,
         worst_residual,
     })
-}
-
-/// Whether an eigenvalue counts as real (an overdamped motion or a divergence): |Im λ| at
-/// most 1e−10 of the spectral radius `scale`.
-pub fn is_real(lambda: c64, scale: f64) -> bool {
-    lambda.im.abs() <= 1e-10 * scale
 }
 
 /// f = Im λ / 2π (Hz) of an eigenvalue λ.

@@ -5,7 +5,7 @@
 //! the complex solve returns each pair as two separately computed eigenvalues, so the members
 //! with Im λ > 0 are kept and their partners are replaced by the exact conjugates (λ̄, z̄), and
 //! the real eigenvalues (|Im λ| ≤ 1e−10 of the spectral radius, as
-//! [`super::complex_modes::is_real`]) get Im λ = 0: the result has the form of
+//! [`is_real`]) get Im λ = 0: the result has the form of
 //! [`super::real_schur::real_eigen`]'s.
 //!
 //! Why not faer's real path: its real Schur swap looped without end on a companion of order
@@ -18,7 +18,6 @@
 use faer::linalg::solvers::Eigen;
 use faer::{c64, Mat, MatRef};
 
-use super::complex_modes::is_real;
 use super::EigenError;
 
 /// Eigenvalues λ_k and right eigenvectors z_k (A z_k = λ_k z_k, ‖z_k‖ = 1) of a real matrix,
@@ -69,6 +68,12 @@ fn normalised(z: Vec<c64>) -> Vec<c64> {
     } else {
         z
     }
+}
+
+/// Whether an eigenvalue counts as real (an overdamped motion or a divergence): |Im λ| at
+/// most 1e−10 of the spectral radius `scale`.
+pub fn is_real(lambda: c64, scale: f64) -> bool {
+    lambda.im.abs() <= 1e-10 * scale
 }
 
 #[cfg(test)]

@@ -35,7 +35,7 @@ use std::time::Instant;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatRef};
 
-use super::dense::{column, generalized_symmetric, tall_times_add, tall_transpose_times};
+use super::dense_ops::{column, generalized_symmetric, tall_times_add, tall_transpose_times};
 use super::factor::PencilAnalysis;
 use super::real_modes::{
     real_modes, real_modes_with_progress, relative_residual, Progress, RealModeSettings, RealModes,

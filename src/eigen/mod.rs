@@ -7,6 +7,7 @@ pub mod complex_modes;
 pub mod complex_schur;
 pub mod craig_bampton;
 pub mod dense;
+pub mod dense_ops;
 pub mod factor;
 pub mod low_rank_update;
 pub mod matrix_market;

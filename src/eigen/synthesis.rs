@@ -21,11 +21,11 @@ use std::time::Instant;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::Mat;
 
-use super::dense::{column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::dense_ops::symmetric_eigen;
 use super::factor::PencilAnalysis;
 use super::real_modes::{RealModes, SturmCheck};
 use super::residual_modes::{ResidualLoad, ResidualModes};
-use super::sparse_ops::{dot, matmat, matvec, norm, symmetric_matmat};
+use super::sparse_ops::{matmat, matvec, norm};
 use super::EigenError;
 use crate::fe::SystemMatrices;
 
@@ -106,72 +106,6 @@ pub(super) fn restrict(
     }
     let symbolic = SymbolicSparseColMat::new_checked(count, count, new_ptr, None, new_rows);
     SparseColMat::new(symbolic, new_values)
-}
-
-/// Residual vectors of a component for the loads `loads` (local equation vectors): the block
-/// Krylov sequence R₁ = (K − σM)⁻¹ F, R_{d+1} = (K − σM)⁻¹ M R_d to each load's depth (Wilson's
-/// load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982, *Earthq. Eng. Struct. Dyn.* 10),
-/// each M-orthogonalised (twice) against `modes` and the vectors before it, and M-normalised.
-/// With the modes Φ removed, R₁ is the residual flexibility Σ_{k>m} φ_k φ_kᵀ F / (λ_k − σ) and
-/// R₂ its first dynamic correction, so the joint's response at frequency ω is captured to
-/// O(((ω² − σ)/λ_{m+1})²). Vectors already spanned (remainder below 1e-8) are dropped.
-///
-/// The loads of one Krylov level are solved together and deflated (twice) against Φ by matrix
-/// products (MΦ by the blocked [`symmetric_matmat`]: on the substructured paper-size model, 1 767
-/// modes and a mass matrix of dense blocks, the column-by-column product alone took minutes);
-/// then each, in load order, against the vectors kept before it (twice, column by column).
-pub fn residual_vectors(
-    component: &SystemMatrices,
-    modes: &Mat<f64>,
-    loads: &[ResidualLoad],
-    shift: f64,
-) -> Result<Mat<f64>, EigenError> {
-    let analysis = PencilAnalysis::new(&component.stiffness, &component.mass)?;
-    let factor = analysis.factor(shift)?;
-    let n = component.size();
-    let mass_modes = symmetric_matmat(&component.mass, modes.as_ref());
-    let mut kept: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
-    // The current block: each right-hand side with the blocks still to come after it.
-    let mut block: Vec<(Vec<f64>, usize)> = loads
-        .iter()
-        .filter(|l| l.depth > 0)
-        .map(|l| (l.vector.clone(), l.depth - 1))
-        .collect();
-    while !block.is_empty() {
-        let mut x = Mat::<f64>::from_fn(n, block.len(), |i, c| block[c].0[i]);
-        factor.solve_in_place(x.as_mut());
-        let mx = symmetric_matmat(&component.mass, x.as_ref());
-        let before: Vec<f64> = (0..x.ncols())
-            .map(|c| dot_columns(x.as_ref(), c, mx.as_ref(), c).max(0.0).sqrt())
-            .collect();
-        for _pass in 0..2 {
-            let c = tall_transpose_times(mass_modes.as_ref(), x.as_ref());
-            tall_times_add(x.as_mut(), modes.as_ref(), c.as_ref(), -1.0);
-        }
-        let mut next = Vec::new();
-        for (col, &(_, remaining)) in block.iter().enumerate() {
-            let mut v = column(&x, col).to_vec();
-            for _pass in 0..2 {
-                for (q, mq) in &kept {
-                    let c = dot(mq, &v);
-                    v.iter_mut().zip(q).for_each(|(a, qi)| *a -= c * qi);
-                }
-            }
-            let mut mv = vec![0.0; n];
-            matvec(&component.mass, &v, &mut mv);
-            let after = dot(&v, &mv).max(0.0).sqrt();
-            if before[col] > 0.0 && after > 1e-8 * before[col] {
-                v.iter_mut().for_each(|a| *a /= after);
-                mv.iter_mut().for_each(|a| *a /= after);
-                if remaining > 0 {
-                    next.push((mv.clone(), remaining - 1));
-                }
-                kept.push((v, mv));
-            }
-        }
-        block = next;
-    }
-    Ok(Mat::from_fn(n, kept.len(), |i, k| kept[k].0[i]))
 }
 
 /// The modes of the coupled `system` with f ≤ `max_frequency_hz`, by Rayleigh–Ritz on the

@@ -15,9 +15,9 @@ use faer::Mat;
 
 use super::config::StabilityConfig;
 use super::model::StabilityModel;
-use crate::eigen::residual_modes::{ResidualLoad, ResidualModes};
+use crate::eigen::residual_modes::{residual_vectors, ResidualLoad, ResidualModes};
 use crate::eigen::synthesis::{
-    coupling_across, residual_vectors, sub_system, synthesize_with_residual_modes, ComponentBasis,
+    coupling_across, sub_system, synthesize_with_residual_modes, ComponentBasis,
 };
 use crate::eigen::{mode_cache, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};

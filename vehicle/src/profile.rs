@@ -270,7 +270,7 @@ impl Profile {
         let pts: Vec<(f64, f64)> = raw
             .into_iter()
             .filter(|&(y, _)| by.0 >= by.1 || (y >= by.0 && y <= by.1))
-            .filter(|&(y, z)| bz.0 >= bz.1 || (z >= bz.0 && z <= bz.1))
+            .filter(|&(_, z)| bz.0 >= bz.1 || (z >= bz.0 && z <= bz.1))
             .map(|(y, z)| {
                 let (y, z) = (y + shift_y, z + shift_z);
                 let (y, z) = (c * y - s * z, s * y + c * z);

@@ -5,7 +5,7 @@
 use faer::sparse::SparseColMat;
 use faer::{Mat, MatRef};
 
-use super::super::dense::tall_transpose_times;
+use super::super::dense_ops::tall_transpose_times;
 use super::super::sparse_ops::symmetric_matmat;
 use super::super::synthesis::restrict;
 use super::super::EigenError;

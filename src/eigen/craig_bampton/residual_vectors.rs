@@ -3,13 +3,13 @@
 
 use faer::{Mat, MatRef};
 
-use super::super::dense::{dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times};
+use super::super::dense_ops::{dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times};
 use super::super::factor::ShiftedFactor;
 use super::super::sparse_ops::symmetric_matmat;
 use crate::fe::SystemMatrices;
 
 /// Residual vectors of the loads F (columns) to `depth` Krylov blocks, as
-/// [`super::synthesis::residual_vectors`] but blocked for hundreds of loads:
+/// [`super::super::residual_modes::residual_vectors`] but blocked for hundreds of loads:
 /// X₁ = K⁻¹F, X_{d+1} = K⁻¹ M X_d, each block M-orthogonalised twice against the modes Φ and
 /// the blocks before it (matrix products), then M-orthonormalised through the eigenvectors of
 /// its Gram matrix XᵀMX (twice), dropping the directions whose M-norm fell below 1e−12 of the

@@ -17,7 +17,7 @@ use faer::{Mat, MatMut, MatRef};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use super::super::dense::{
+use super::super::dense_ops::{
     column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times,
 };
 use super::super::factor::ShiftedFactor;

@@ -16,7 +16,7 @@
 
 use faer::Mat;
 
-use super::super::dense::{
+use super::super::dense_ops::{
     column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times,
 };
 use super::super::factor::ShiftedFactor;
