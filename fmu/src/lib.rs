@@ -3,7 +3,8 @@
 //! `corrugation fmu` into `target/fmu/WheelsetTrackStability.fmu`.
 //!
 //! Layout, after the Modelica Reference-FMUs:
-//! * [`fmi2`] — all FMI boilerplate: C types, logger, state machine, the 34 exports;
+//! * [`fmi2`] — the C interface: the shared FMI machinery of `corrugation_fmi2` (fmu/fmi2:
+//!   C types, logger, state machine, the 34 functions, FMU state) expanded for [`model::Model`];
 //! * [`variables`] — the variable table, written once;
 //! * [`model`] — values, the configuration rule, the cached analysis behind DoStep;
 //! * [`description`] — modelDescription.xml, documentation/index.html, docs table, GUID,
@@ -29,4 +30,4 @@ pub const MODEL_IDENTIFIER: &str = "WheelsetTrackStability";
 
 /// The FMU's GUID: the hash of its interface ([`description`] has the rule; a test keeps
 /// this constant equal to [`guid_of_interface`]).
-pub const GUID: &str = "{faeb4baf-16f6-8f12-907c-3ba7c6d57622}";
+pub const GUID: &str = "{e2bdd523-c429-8e3f-a960-358d57d04a00}";

@@ -19,55 +19,34 @@
 //! moves a contact onto other nodes rebuilds. Unchanged inputs re-use the outputs as they are.
 //! fmi2Reset keeps the cache (it depends only on what it was built from, which `reusable_for`
 //! compares).
+//!
+//! FMU state ([`corrugation_fmi2::state`]): the values, and here the fixed configuration, the
+//! point the outputs were computed from and the prepared analysis, an `Arc` shared by the
+//! instance and every state taken from it (never deep-copied). A state read from bytes holds
+//! none of these: restoring it re-derives the fixed configuration from the parameters as
+//! fmi2ExitInitializationMode did (the configuration file read again), and the prepared
+//! analysis is rebuilt when a step first needs it (its real modes come from the disk cache).
 
 use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 use corrugation::stability::{
     OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
 };
 use corrugation::wheelset::resolve_wheel;
+use corrugation_fmi2::{Interface, Outcome, Values};
+
+pub use corrugation_fmi2::Value;
 
 use crate::variables::{
-    default_config, default_operating_point, fidelity_code, fidelity_from_code, variable,
-    variables, BaseType, Binding, Causality, Start, Variable,
+    default_config, default_operating_point, fidelity_code, fidelity_from_code, variables, Binding,
+    Causality, Variable,
 };
 
-/// The value of one variable.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    /// fmi2Real.
-    Real(f64),
-    /// fmi2Integer.
-    Integer(i32),
-    /// fmi2String (kept NUL-terminated: fmi2GetString hands out pointers into it).
-    String(CString),
-}
-
-impl Value {
-    fn start_of(v: &Variable) -> Value {
-        match (&v.start, v.base) {
-            (Some(Start::Real(x)), _) => Value::Real(*x),
-            (Some(Start::Integer(i)), _) => Value::Integer(*i),
-            (Some(Start::String(s)), _) => {
-                Value::String(CString::new(s.as_str()).unwrap_or_default())
-            }
-            (None, BaseType::Real) => Value::Real(0.0),
-            (None, BaseType::Integer) => Value::Integer(0),
-            (None, BaseType::String) => Value::String(CString::default()),
-        }
-    }
-}
-
-/// What one analysis produced, for the FMI layer to log and return.
-#[derive(Debug, Default)]
-pub struct AnalysisOutcome {
-    /// Whether a solve ran (false: the inputs had not changed).
-    pub solved: bool,
-    /// The solver's doubts about the result (fmi2Warning).
-    pub warnings: Vec<String>,
-}
+/// What one analysis produced (the shared crate's [`Outcome`]).
+pub type AnalysisOutcome = Outcome;
 
 /// The inputs the current outputs were computed from.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,22 +58,29 @@ struct AnalysedPoint {
 /// The values and caches of one FMU instance.
 #[derive(Debug)]
 pub struct Model {
-    values: Vec<Value>,
-    user_set: Vec<bool>,
+    values: Values,
     resource_dir: Option<PathBuf>,
     /// The effective configuration, fixed at fmi2ExitInitializationMode.
     frozen: Option<StabilityConfig>,
-    prepared: Option<PreparedAnalysis>,
+    prepared: Option<Arc<PreparedAnalysis>>,
     analysed: Option<AnalysedPoint>,
+}
+
+/// What an FMU state keeps of the model besides the values (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct Saved {
+    frozen: Option<StabilityConfig>,
+    analysed: Option<AnalysedPoint>,
+    prepared: Option<Arc<PreparedAnalysis>>,
+    /// Read from bytes with the configuration fixed: restoring re-derives it.
+    refreeze: bool,
 }
 
 impl Model {
     /// A model with the start values; `resource_dir` is the FMU's unpacked resources.
     pub fn new(resource_dir: Option<PathBuf>) -> Model {
-        let vars = variables();
         Model {
-            values: vars.iter().map(Value::start_of).collect(),
-            user_set: vec![false; vars.len()],
+            values: Values::start(variables()),
             resource_dir,
             frozen: None,
             prepared: None,
@@ -104,9 +90,7 @@ impl Model {
 
     /// Back to the start values, as after fmi2Instantiate; the prepared analysis is kept.
     pub fn reset(&mut self) {
-        let vars = variables();
-        self.values = vars.iter().map(Value::start_of).collect();
-        self.user_set = vec![false; vars.len()];
+        self.values = Values::start(variables());
         self.frozen = None;
         self.analysed = None;
     }
@@ -116,89 +100,56 @@ impl Model {
         self.resource_dir.as_deref()
     }
 
-    fn row(vr: u32, base: BaseType) -> Result<&'static Variable, String> {
-        let v = variable(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
-        if v.base != base {
-            return Err(format!(
-                "value reference {vr} ({}) is a {:?} variable, not {base:?}",
-                v.name, v.base
-            ));
+    /// Whether the prepared analysis of this instance is the same allocation as `other`'s
+    /// (FMU states share it, never copy it).
+    pub fn shares_prepared_with(&self, other: &Model) -> bool {
+        match (&self.prepared, &other.prepared) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
         }
-        Ok(v)
     }
 
     /// The Real with value reference `vr`.
     pub fn get_real(&self, vr: u32) -> Result<f64, String> {
-        Self::row(vr, BaseType::Real)?;
-        match self.values[vr as usize] {
-            Value::Real(x) => Ok(x),
-            _ => unreachable!("storage follows the table"),
-        }
+        self.values.get_real(variables(), vr)
     }
 
     /// The Integer with value reference `vr`.
     pub fn get_integer(&self, vr: u32) -> Result<i32, String> {
-        Self::row(vr, BaseType::Integer)?;
-        match self.values[vr as usize] {
-            Value::Integer(i) => Ok(i),
-            _ => unreachable!("storage follows the table"),
-        }
+        self.values.get_integer(variables(), vr)
     }
 
     /// The String with value reference `vr` (valid until it is next set or reset).
     pub fn get_string(&self, vr: u32) -> Result<&CStr, String> {
-        Self::row(vr, BaseType::String)?;
-        match &self.values[vr as usize] {
-            Value::String(s) => Ok(s),
-            _ => unreachable!("storage follows the table"),
-        }
-    }
-
-    fn store(&mut self, v: &Variable, value: Value) -> Result<(), String> {
-        if v.causality == Causality::Output {
-            return Err(format!("{} is an output and cannot be set", v.name));
-        }
-        self.values[v.vr as usize] = value;
-        self.user_set[v.vr as usize] = true;
-        Ok(())
+        self.values.get_string(variables(), vr)
     }
 
     /// Sets a Real after checking its bounds (NaN is always rejected).
     pub fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
-        let v = Self::row(vr, BaseType::Real)?;
-        v.bounds
-            .check(value)
-            .map_err(|e| format!("{} = {e}", v.name))?;
-        self.store(v, Value::Real(value))
+        self.values.set_real(variables(), vr, value)
     }
 
-    /// Sets an Integer after checking its bounds.
+    /// Sets an Integer after checking its bounds and, for `fidelity`, its code.
     pub fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
-        let v = Self::row(vr, BaseType::Integer)?;
+        let v = Values::row(variables(), vr, corrugation_fmi2::BaseType::Integer)?;
         v.bounds
             .check(value as f64)
             .map_err(|e| format!("{} = {e}", v.name))?;
-        if let Binding::Fidelity = v.binding {
-            fidelity_from_code(value).map_err(|e| format!("{} = {e}", v.name))?;
-        }
-        self.store(v, Value::Integer(value))
+        check_code(v, value).map_err(|e| format!("{} = {e}", v.name))?;
+        self.values.set_integer(variables(), vr, value)
     }
 
     /// Sets a String (UTF-8; a path).
     pub fn set_string(&mut self, vr: u32, value: &CStr) -> Result<(), String> {
-        let v = Self::row(vr, BaseType::String)?;
-        value
-            .to_str()
-            .map_err(|_| format!("{} must be UTF-8", v.name))?;
-        self.store(v, Value::String(value.to_owned()))
+        self.values.set_string(variables(), vr, value)
     }
 
     /// The parameters set through fmi2Set*, with their values.
     fn user_parameters(&self) -> Vec<(&'static Variable, &Value)> {
         variables()
             .iter()
-            .filter(|v| v.causality == Causality::Parameter && self.user_set[v.vr as usize])
-            .map(|v| (v, &self.values[v.vr as usize]))
+            .filter(|v| v.causality == Causality::Parameter && self.values.user_set[v.vr as usize])
+            .map(|v| (v, &self.values.values[v.vr as usize]))
             .collect()
     }
 
@@ -207,7 +158,7 @@ impl Model {
         let path = variables()
             .iter()
             .find(|v| matches!(v.binding, Binding::ConfigFile))
-            .and_then(|v| match &self.values[v.vr as usize] {
+            .and_then(|v| match &self.values.values[v.vr as usize] {
                 Value::String(s) => Some(s.to_string_lossy().into_owned()),
                 _ => None,
             })
@@ -256,7 +207,7 @@ impl Model {
                 ),
                 _ => continue,
             };
-            self.values[v.vr as usize] = value;
+            self.values.values[v.vr as usize] = value;
         }
         self.frozen = Some(config);
         Ok(())
@@ -270,7 +221,7 @@ impl Model {
                 let mut config = frozen.clone();
                 for v in variables() {
                     if let (Binding::ConfigReal(field), Value::Real(x)) =
-                        (v.binding, &self.values[v.vr as usize])
+                        (v.binding, &self.values.values[v.vr as usize])
                     {
                         *field(&mut config) = *x;
                     }
@@ -286,7 +237,7 @@ impl Model {
         let mut op = default_operating_point();
         let mut positions_given = false;
         for v in variables() {
-            match (v.binding, &self.values[v.vr as usize]) {
+            match (v.binding, &self.values.values[v.vr as usize]) {
                 (Binding::Input(field), Value::Real(x)) => {
                     v.bounds
                         .check(*x)
@@ -332,7 +283,7 @@ impl Model {
             events("building the model and extracting its real modes (configuration changed, or a contact moved off its prepared mesh nodes)");
             let mut progress = |p: corrugation::eigen::Progress| events(&p.to_string());
             self.prepared = None;
-            self.prepared = Some(PreparedAnalysis::new(config, op, &mut progress)?);
+            self.prepared = Some(Arc::new(PreparedAnalysis::new(config, op, &mut progress)?));
         }
         let prepared = self.prepared.as_ref().expect("prepared above");
         // The outputs carry shares of the unstable and the least-damped modes only.
@@ -364,7 +315,145 @@ impl Model {
                 }
                 _ => continue,
             };
-            self.values[v.vr as usize] = value;
+            self.values.values[v.vr as usize] = value;
+        }
+    }
+}
+
+/// The extra check of an Integer code: `fidelity` must be 0 or 1.
+fn check_code(v: &Variable, value: i32) -> Result<(), String> {
+    match v.binding {
+        Binding::Fidelity => fidelity_from_code(value).map(|_| ()),
+        _ => Ok(()),
+    }
+}
+
+/// The rules of use, for the HTML documentation.
+const RULES: [&str; 7] = [
+    "configFile (a StabilityConfig TOML, empty for the paper defaults) is read when the analysis first needs it, at fmi2ExitInitializationMode; every parameter set through fmi2Set* then overrides the file's value, parameters never set keep it. After initialisation the parameters read back the effective values.",
+    "Only mu is tunable; the other parameters shape the finite-element model and are fixed after fmi2ExitInitializationMode.",
+    "The model and its real modes are cached: changes of mu, traction angles, creep signs, saturations, normal forces, speed, or of a contact angle that keeps the contact on the mesh nodes it was prepared on re-use them (a low-rank update, milliseconds); a contact angle that moves a contact onto other nodes rebuilds (seconds to minutes); unchanged inputs re-use the outputs.",
+    "Bad values (NaN, N <= 0, contact angle outside 0-75 deg, traction angle outside 0-90 deg, a sign other than +1/-1, saturation outside (0, 1]) are rejected with fmi2Error and a logged reason; the instance is usable again after fmi2Reset.",
+    "The mode[k] outputs hold the unstable modes in order of increasing frequency; unused slots are 0.",
+    "FMU state: fmi2GetFMUstate/fmi2SetFMUstate save and restore every variable, the time and the instance state; the prepared analysis is shared between an instance and its states, never copied. A serialised state (fmi2SerializeFMUstate) restored into another instance re-reads configFile and rebuilds the prepared analysis at its next step (the real modes come from the disk cache).",
+    "Directional derivatives, input interpolation and asynchronous steps are not supported (their functions log and return fmi2Error).",
+];
+
+/// The units of the table, with their SI base-unit exponents.
+pub const UNITS: [(&str, &str); 7] = [
+    ("N", r#"kg="1" m="1" s="-2""#),
+    ("m", r#"m="1""#),
+    ("m/s", r#"m="1" s="-1""#),
+    ("Hz", r#"s="-1""#),
+    ("deg", r#"rad="1" factor="0.017453292519943295""#),
+    ("N/m", r#"kg="1" s="-2""#),
+    ("N.s/m", r#"kg="1" s="-1""#),
+];
+
+impl corrugation_fmi2::Model for Model {
+    type Binding = Binding;
+    type Saved = Saved;
+
+    const INTERFACE: Interface = Interface {
+        model_identifier: crate::MODEL_IDENTIFIER,
+        guid: crate::GUID,
+        version: env!("CARGO_PKG_VERSION"),
+        description: "Friction-induced vibration stability of a wheelset and track (complex eigenvalue analysis per communication step)",
+        html_intro: "Each <code>fmi2DoStep</code> — and <code>fmi2ExitInitializationMode</code> — analyses the friction-induced vibration stability of the leading wheelset and the track at the current inputs (the operating point at the end of the step): real modes of the finite-element model, projected complex eigenvalue problem, and the unstable modes (ξ &lt; −1e−6) in [fMin, fMax].",
+        rules: &RULES,
+        units: &UNITS,
+        markdown_footnote: "(10 unstable-mode slots.)",
+    };
+
+    fn variables() -> &'static [Variable] {
+        variables()
+    }
+
+    /// Every output depends on every input but `speed`, which only the wavelength uses.
+    fn depends_on(output: &Variable, input: &Variable) -> bool {
+        let uses_speed = matches!(
+            output.binding,
+            Binding::OutputReal {
+                uses_speed: true,
+                ..
+            }
+        );
+        uses_speed || input.name != "speed"
+    }
+
+    fn new(resource_dir: Option<PathBuf>) -> Self {
+        Model::new(resource_dir)
+    }
+
+    fn resource_dir(&self) -> Option<&Path> {
+        Model::resource_dir(self)
+    }
+
+    fn values(&self) -> &Values {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut Values {
+        &mut self.values
+    }
+
+    fn check_integer(&self, v: &Variable, value: i32) -> Result<(), String> {
+        check_code(v, value)
+    }
+
+    fn reset(&mut self) {
+        Model::reset(self)
+    }
+
+    fn freeze_parameters(&mut self, events: &mut dyn FnMut(&str)) -> Result<(), String> {
+        Model::freeze_parameters(self, events)
+    }
+
+    fn update_outputs(&mut self, events: &mut dyn FnMut(&str)) -> Result<Outcome, String> {
+        Model::update_outputs(self, events)
+    }
+
+    fn save(&self) -> Saved {
+        Saved {
+            frozen: self.frozen.clone(),
+            analysed: self.analysed.clone(),
+            prepared: self.prepared.clone(),
+            refreeze: false,
+        }
+    }
+
+    fn restore(&mut self, saved: &Saved, events: &mut dyn FnMut(&str)) -> Result<(), String> {
+        self.analysed = saved.analysed.clone();
+        if let Some(prepared) = &saved.prepared {
+            self.prepared = Some(Arc::clone(prepared));
+        }
+        self.frozen = if saved.refreeze {
+            events("restoring a deserialised state: the configuration is derived again from the parameters");
+            Some(self.effective_config(events)?)
+        } else {
+            saved.frozen.clone()
+        };
+        Ok(())
+    }
+
+    /// One byte: whether the configuration was fixed (the configuration itself is derived
+    /// again on restore, see the module documentation).
+    fn encode_saved(saved: &Saved) -> Result<Vec<u8>, String> {
+        Ok(vec![saved.frozen.is_some() as u8])
+    }
+
+    fn decode_saved(bytes: &[u8]) -> Result<Saved, String> {
+        match bytes {
+            [flag @ (0 | 1)] => Ok(Saved {
+                frozen: None,
+                analysed: None,
+                prepared: None,
+                refreeze: *flag == 1,
+            }),
+            _ => Err(format!(
+                "the model part of the state is {} bytes, expected one flag",
+                bytes.len()
+            )),
         }
     }
 }

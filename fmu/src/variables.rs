@@ -4,8 +4,10 @@
 //! parameters onto [`StabilityConfig`], of inputs onto [`OperatingPoint`] and of outputs
 //! from [`StabilityReport`] (the [`Binding`] of each row).
 //!
-//! Value references are the row indices (0, 1, 2, …), unique over all base types, so the
-//! FMI `index` of a variable in `<ModelVariables>` is its value reference + 1. Names are a
+//! The generic parts of a row (base type, causality, bounds, …) are those of the shared FMI
+//! crate (`corrugation_fmi2::table`); [`Binding`] is this FMU's. Value references are the row
+//! indices (0, 1, 2, …), unique over all base types, so the FMI `index` of a variable in
+//! `<ModelVariables>` is its value reference + 1. Names are a
 //! contract (DESIGN.md §6): extend the table, do not rename rows.
 
 use std::sync::OnceLock;
@@ -25,99 +27,10 @@ pub const DEFAULT_NORMAL_FORCE_HIGH_N: f64 = 94_258.0;
 /// Default normal force on the low wheel (N); see [`DEFAULT_NORMAL_FORCE_HIGH_N`].
 pub const DEFAULT_NORMAL_FORCE_LOW_N: f64 = 73_156.0;
 
-/// FMI base type of a variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BaseType {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer.
-    Integer,
-    /// fmi2String.
-    String,
-}
+pub use corrugation_fmi2::table::{BaseType, Bounds, Causality, Start, Variability};
 
-/// FMI causality.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// Set before (fixed) or also during (tunable) the simulation.
-    Parameter,
-    /// Set by the environment at every communication point.
-    Input,
-    /// Computed by the FMU.
-    Output,
-}
-
-/// FMI variability.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    /// Constant after initialisation.
-    Fixed,
-    /// May change at communication points (parameters).
-    Tunable,
-    /// Integer outputs: change at communication points only.
-    Discrete,
-    /// Real inputs and outputs.
-    Continuous,
-}
-
-/// Allowed values of a Real or Integer variable; checked at fmi2Set* and again before each
-/// analysis. NaN and ±∞ are rejected for every Real.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Bounds {
-    /// Any finite value (outputs).
-    Finite,
-    /// ≥ 0.
-    NonNegative,
-    /// > 0.
-    Positive,
-    /// In [lo, hi].
-    Closed(f64, f64),
-    /// In (lo, hi].
-    LeftOpen(f64, f64),
-    /// Exactly +1 or −1.
-    Sign,
-}
-
-impl Bounds {
-    /// Checks `value`, the error naming the rule.
-    pub fn check(&self, value: f64) -> Result<(), String> {
-        if !value.is_finite() {
-            return Err(format!("{value} is not a finite number"));
-        }
-        let (ok, rule) = match *self {
-            Bounds::Finite => (true, String::new()),
-            Bounds::NonNegative => (value >= 0.0, "must be ≥ 0".to_string()),
-            Bounds::Positive => (value > 0.0, "must be > 0".to_string()),
-            Bounds::Closed(lo, hi) => (
-                (lo..=hi).contains(&value),
-                format!("must lie in [{lo}, {hi}]"),
-            ),
-            Bounds::LeftOpen(lo, hi) => (
-                value > lo && value <= hi,
-                format!("must lie in ({lo}, {hi}]"),
-            ),
-            Bounds::Sign => (
-                value == 1.0 || value == -1.0,
-                "must be +1 or -1".to_string(),
-            ),
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(format!("{value} {rule}"))
-        }
-    }
-
-    /// The `min`/`max` attributes of the modelDescription for these bounds.
-    pub fn min_max(&self) -> (Option<f64>, Option<f64>) {
-        match *self {
-            Bounds::Finite => (None, None),
-            Bounds::NonNegative | Bounds::Positive => (Some(0.0), None),
-            Bounds::Closed(lo, hi) | Bounds::LeftOpen(lo, hi) => (Some(lo), Some(hi)),
-            Bounds::Sign => (Some(-1.0), Some(1.0)),
-        }
-    }
-}
+/// A row of this FMU's table.
+pub type Variable = corrugation_fmi2::Variable<Binding>;
 
 /// Which quantity of an unstable mode a `mode[k].*` output carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -212,42 +125,6 @@ pub enum Binding {
         /// Quantity.
         field: ModeField,
     },
-}
-
-/// A start value.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Start {
-    /// Real start.
-    Real(f64),
-    /// Integer start.
-    Integer(i32),
-    /// String start.
-    String(String),
-}
-
-/// One row of the table.
-#[derive(Debug, Clone)]
-pub struct Variable {
-    /// Value reference (= row index).
-    pub vr: u32,
-    /// Structured name (contract).
-    pub name: String,
-    /// Base type.
-    pub base: BaseType,
-    /// Causality.
-    pub causality: Causality,
-    /// Variability.
-    pub variability: Variability,
-    /// Unit name from the UnitDefinitions, `None` for dimensionless.
-    pub unit: Option<&'static str>,
-    /// Allowed values (Real and Integer).
-    pub bounds: Bounds,
-    /// Start value (parameters and inputs; outputs are `initial="calculated"`).
-    pub start: Option<Start>,
-    /// Where the variable lives in the solver.
-    pub binding: Binding,
-    /// One-line description (modelDescription, HTML and docs/fmu.md).
-    pub description: String,
 }
 
 /// The default configuration of the FMU (the library's, the paper's).
@@ -533,15 +410,5 @@ mod tests {
                 None => assert_eq!(v.causality, Causality::Output, "{}", v.name),
             }
         }
-    }
-
-    #[test]
-    fn bounds_reject_nan_and_out_of_range() {
-        assert!(Bounds::Finite.check(f64::NAN).is_err());
-        assert!(Bounds::Positive.check(0.0).is_err());
-        assert!(Bounds::LeftOpen(0.0, 1.0).check(0.0).is_err());
-        assert!(Bounds::LeftOpen(0.0, 1.0).check(1.0).is_ok());
-        assert!(Bounds::Sign.check(0.5).is_err());
-        assert!(Bounds::Closed(0.0, 75.0).check(75.5).is_err());
     }
 }

@@ -441,12 +441,12 @@ fn calls_out_of_order_are_errors_with_a_log_line() {
     assert_eq!(fmu.set_real("minDampingRatio", 0.0), fmi2Status::Error);
     assert!(fmu.last_error().contains("is an output"));
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, fmi2Status::Ok);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // FMU state is supported (fmu/tests/state.rs); a NULL state pointer is an error.
     assert_eq!(
-        unsafe { fmi2GetFMUstate(fmu.c, &mut state) },
+        unsafe { fmi2GetFMUstate(fmu.c, std::ptr::null_mut()) },
         fmi2Status::Error
     );
-    assert!(fmu.last_error().contains("canGetAndSetFMUstate"));
+    assert!(fmu.last_error().contains("NULL array"));
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, fmi2Status::Ok);
     let unknown = c"logEverything".as_ptr();
     assert_eq!(

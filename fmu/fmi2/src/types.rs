@@ -9,7 +9,7 @@ use std::ffi::{c_char, c_int, c_void, CStr};
 pub type fmi2Component = *mut c_void;
 /// `fmi2ComponentEnvironment`: the host's pointer handed back to the logger.
 pub type fmi2ComponentEnvironment = *mut c_void;
-/// `fmi2FMUstate` (unsupported here).
+/// `fmi2FMUstate`: a saved instance state (a `Box` of the FMU's state type).
 pub type fmi2FMUstate = *mut c_void;
 /// `fmi2ValueReference`.
 pub type fmi2ValueReference = u32;
@@ -30,9 +30,12 @@ pub type fmi2StatusKind = c_int;
 
 /// `fmi2CoSimulation`.
 pub const FMI2_CO_SIMULATION: fmi2Type = 1;
-pub(crate) const STATUS_KIND_DO_STEP: fmi2StatusKind = 0;
-pub(crate) const STATUS_KIND_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
-pub(crate) const STATUS_KIND_TERMINATED: fmi2StatusKind = 3;
+/// `fmi2DoStepStatus`.
+pub const STATUS_KIND_DO_STEP: fmi2StatusKind = 0;
+/// `fmi2LastSuccessfulTime`.
+pub const STATUS_KIND_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
+/// `fmi2Terminated`.
+pub const STATUS_KIND_TERMINATED: fmi2StatusKind = 3;
 
 /// `fmi2Status`.
 #[repr(C)]
@@ -147,13 +150,15 @@ pub const LOG_CATEGORIES: [(&str, &str); 3] = [
 ];
 
 impl Category {
-    pub(crate) const ALL: [Category; 3] = [
+    /// Every category, in declaration order.
+    pub const ALL: [Category; 3] = [
         Category::Events,
         Category::StatusWarning,
         Category::StatusError,
     ];
 
-    pub(crate) fn c_name(self) -> &'static CStr {
+    /// The category's name as the logger receives it.
+    pub fn c_name(self) -> &'static CStr {
         match self {
             Category::Events => c"logEvents",
             Category::StatusWarning => c"logStatusWarning",

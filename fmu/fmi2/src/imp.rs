@@ -1,28 +1,29 @@
-//! The 34 exported FMI 2.0 co-simulation functions, each a thin shell over
-//! [`super::guarded`] (state check, `catch_unwind`, error logging).
+//! The bodies of the 34 FMI 2.0 co-simulation functions, generic over the [`Model`], each a
+//! thin shell over [`guarded`] (state check, `catch_unwind`, error logging). The cdylib of an
+//! FMU exports them under their C names with [`crate::export_fmi2!`]; the FMU state functions
+//! are in [`crate::state`].
 
 #![allow(non_snake_case)]
 
-use std::ffi::{c_char, CStr};
+use std::ffi::{c_char, CStr, CString};
 use std::panic::catch_unwind;
+use std::sync::OnceLock;
 
-use super::types::*;
-use super::{
+use crate::instance::{
     guarded, input_slice, output_slice, resource_dir_from_uri, unsupported, Instance, Log, State,
     ANY_STATE, GET_STATES, SET_STATES, STATUS_STATES,
 };
-use crate::model::Model;
-use crate::GUID;
+use crate::table::Values;
+use crate::types::*;
+use crate::{describe, Model};
 
 /// `fmi2GetTypesPlatform`: `"default"`.
-#[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
 /// `fmi2GetVersion`: `"2.0"`.
-#[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
@@ -30,15 +31,14 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 ///
 /// # Safety
 /// `c` is a live instance; `categories` holds `nCategories` C strings.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
+pub unsafe fn fmi2SetDebugLogging<M: Model>(
     c: fmi2Component,
     loggingOn: fmi2Boolean,
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2SetDebugLogging", ANY_STATE, |inst| {
+        guarded::<M>(c, "fmi2SetDebugLogging", ANY_STATE, |inst| {
             let on = loggingOn != 0;
             let names = input_slice(categories, nCategories)?;
             if names.is_empty() {
@@ -71,8 +71,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 /// # Safety
 /// The strings are NULL or NUL-terminated; `functions` is NULL or valid for the call, its
 /// logger and environment for the instance's lifetime.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+pub unsafe fn fmi2Instantiate<M: Model>(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -109,9 +108,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             ));
         }
         let guid = text(fmuGUID).map(|g| g.to_string_lossy().into_owned());
-        if guid.as_deref() != Some(GUID) {
+        let own = M::INTERFACE.guid;
+        if guid.as_deref() != Some(own) {
             return refuse(format!(
-                "GUID mismatch: the FMU has {GUID}, the caller gave {}",
+                "GUID mismatch: the FMU has {own}, the caller gave {}",
                 guid.as_deref().unwrap_or("NULL")
             ));
         }
@@ -126,10 +126,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 }
             },
         };
-        let instance = Instance {
+        let instance = Instance::<M> {
             log,
             state: State::Instantiated,
-            model: Model::new(resource_dir),
+            model: M::new(resource_dir),
             time: 0.0,
             stop_time: None,
             last_step_status: fmi2Status::Ok,
@@ -151,14 +151,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ///
 /// # Safety
 /// `c` is NULL or a live instance; it is dangling afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+pub unsafe fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
     if c.is_null() {
         return;
     }
     let _ = catch_unwind(|| {
         // SAFETY: `c` came from `Box::into_raw` in fmi2Instantiate.
-        let instance = unsafe { Box::from_raw(c as *mut Instance) };
+        let instance = unsafe { Box::from_raw(c as *mut Instance<M>) };
         instance.event("freed");
         drop(instance);
     });
@@ -169,8 +168,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub unsafe fn fmi2SetupExperiment<M: Model>(
     c: fmi2Component,
     toleranceDefined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -179,7 +177,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTime: fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guarded(
+        guarded::<M>(
             c,
             "fmi2SetupExperiment",
             State::Instantiated as u8,
@@ -208,10 +206,9 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guarded(
+        guarded::<M>(
             c,
             "fmi2EnterInitializationMode",
             State::Instantiated as u8,
@@ -229,13 +226,11 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2ExitInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
     let f = "fmi2ExitInitializationMode";
     unsafe {
-        guarded(c, f, State::InitializationMode as u8, |inst| {
-            let Instance { log, model, .. } = &mut *inst;
-            model.freeze_parameters(&mut |m| log.emit(Category::Events, fmi2Status::Ok, m))?;
+        guarded::<M>(c, f, State::InitializationMode as u8, |inst| {
+            inst.freeze()?;
             let status = inst.analyse(f)?;
             inst.state = State::StepComplete;
             inst.event("initialized: outputs valid");
@@ -248,10 +243,9 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2Terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2Terminate", State::StepComplete as u8, |inst| {
+        guarded::<M>(c, "fmi2Terminate", State::StepComplete as u8, |inst| {
             inst.state = State::Terminated;
             inst.event("terminated");
             Ok(fmi2Status::Ok)
@@ -264,10 +258,9 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2Reset<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2Reset", ANY_STATE, |inst| {
+        guarded::<M>(c, "fmi2Reset", ANY_STATE, |inst| {
             inst.model.reset();
             inst.state = State::Instantiated;
             inst.time = 0.0;
@@ -285,8 +278,7 @@ macro_rules! getter {
         ///
         /// # Safety
         /// `c` is a live instance; `vr` and `value` hold `nvr` elements.
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
+                pub unsafe fn $name<M: Model>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
             nvr: usize,
@@ -294,7 +286,7 @@ macro_rules! getter {
         ) -> fmi2Status {
             let f = stringify!($name);
             unsafe {
-                guarded(c, f, GET_STATES, |$inst| {
+                guarded::<M>(c, f, GET_STATES, |$inst| {
                     let vrs = input_slice(vr, nvr)?;
                     let out = output_slice(value, nvr)?;
                     let status = $inst.refresh_for_get(f, vrs)?;
@@ -310,16 +302,16 @@ macro_rules! getter {
 
 getter!(
     /// `fmi2GetReal`.
-    fmi2GetReal, fmi2Real, |inst, r, o| *o = inst.model.get_real(r)?
+    fmi2GetReal, fmi2Real, |inst, r, o| *o = inst.model.values().get_real(M::variables(), r)?
 );
 getter!(
     /// `fmi2GetInteger`.
-    fmi2GetInteger, fmi2Integer, |inst, r, o| *o = inst.model.get_integer(r)?
+    fmi2GetInteger, fmi2Integer, |inst, r, o| *o = inst.model.values().get_integer(M::variables(), r)?
 );
 getter!(
     /// `fmi2GetString`: pointers into per-instance buffers, valid until the variable is next
     /// set, the instance reset or freed.
-    fmi2GetString, fmi2String, |inst, r, o| *o = inst.model.get_string(r)?.as_ptr()
+    fmi2GetString, fmi2String, |inst, r, o| *o = inst.model.values().get_string(M::variables(), r)?.as_ptr()
 );
 
 macro_rules! setter {
@@ -328,15 +320,14 @@ macro_rules! setter {
         ///
         /// # Safety
         /// `c` is a live instance; `vr` and `value` hold `nvr` elements.
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
+                pub unsafe fn $name<M: Model>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
             nvr: usize,
             value: *const $c_type,
         ) -> fmi2Status {
             unsafe {
-                guarded(c, stringify!($name), SET_STATES, |$inst| {
+                guarded::<M>(c, stringify!($name), SET_STATES, |$inst| {
                     let vrs = input_slice(vr, nvr)?;
                     let values = input_slice(value, nvr)?;
                     for (&$vr, &$val) in vrs.iter().zip(values) {
@@ -352,11 +343,20 @@ macro_rules! setter {
 
 setter!(
     /// `fmi2SetReal`: NaN and out-of-range values are rejected here (logged fmi2Error).
-    fmi2SetReal, fmi2Real, |inst, r, v| inst.model.set_real(r, v)?
+    fmi2SetReal, fmi2Real, |inst, r, v| inst.model.values_mut().set_real(M::variables(), r, v)?
 );
 setter!(
     /// `fmi2SetInteger`.
-    fmi2SetInteger, fmi2Integer, |inst, r, v| inst.model.set_integer(r, v)?
+    fmi2SetInteger, fmi2Integer, |inst, r, v| {
+        let row = Values::row(M::variables(), r, crate::BaseType::Integer)?;
+        row.bounds
+            .check(v as f64)
+            .map_err(|e| format!("{} = {e}", row.name))?;
+        inst.model
+            .check_integer(row, v)
+            .map_err(|e| format!("{} = {e}", row.name))?;
+        inst.model.values_mut().set_integer(M::variables(), r, v)?
+    }
 );
 setter!(
     /// `fmi2SetString`: the string is copied.
@@ -364,7 +364,7 @@ setter!(
         if v.is_null() {
             return Err(format!("NULL string for value reference {r}"));
         }
-        inst.model.set_string(r, CStr::from_ptr(v))?
+        inst.model.values_mut().set_string(M::variables(), r, CStr::from_ptr(v))?
     }
 );
 
@@ -372,15 +372,14 @@ setter!(
 ///
 /// # Safety
 /// `c` is a live instance; `vr` and `value` hold `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
+pub unsafe fn fmi2GetBoolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2GetBoolean", GET_STATES, |_| {
+        guarded::<M>(c, "fmi2GetBoolean", GET_STATES, |_| {
             output_slice(value, nvr)?;
             no_boolean(input_slice(vr, nvr)?)
         })
@@ -391,15 +390,14 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ///
 /// # Safety
 /// `c` is a live instance; `vr` and `value` hold `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
+pub unsafe fn fmi2SetBoolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2SetBoolean", SET_STATES, |_| {
+        guarded::<M>(c, "fmi2SetBoolean", SET_STATES, |_| {
             input_slice(value, nvr)?;
             no_boolean(input_slice(vr, nvr)?)
         })
@@ -423,40 +421,13 @@ macro_rules! unsupported_fn {
         ///
         /// # Safety
         /// `c` is NULL or a live instance.
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
+                pub unsafe fn $name<M: Model>(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
             $(let _ = $arg;)*
-            unsafe { guarded(c, stringify!($name), ANY_STATE, |_| unsupported($capability)) }
+            unsafe { guarded::<M>(c, stringify!($name), ANY_STATE, |_| unsupported($capability)) }
         }
     };
 }
 
-unsupported_fn!(
-    /// `fmi2GetFMUstate`.
-    fmi2GetFMUstate(FMUstate: *mut fmi2FMUstate), "canGetAndSetFMUstate"
-);
-unsupported_fn!(
-    /// `fmi2SetFMUstate`.
-    fmi2SetFMUstate(FMUstate: fmi2FMUstate), "canGetAndSetFMUstate"
-);
-unsupported_fn!(
-    /// `fmi2FreeFMUstate`.
-    fmi2FreeFMUstate(FMUstate: *mut fmi2FMUstate), "canGetAndSetFMUstate"
-);
-unsupported_fn!(
-    /// `fmi2SerializedFMUstateSize`.
-    fmi2SerializedFMUstateSize(FMUstate: fmi2FMUstate, size: *mut usize), "canSerializeFMUstate"
-);
-unsupported_fn!(
-    /// `fmi2SerializeFMUstate`.
-    fmi2SerializeFMUstate(FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize),
-    "canSerializeFMUstate"
-);
-unsupported_fn!(
-    /// `fmi2DeSerializeFMUstate`.
-    fmi2DeSerializeFMUstate(serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate),
-    "canSerializeFMUstate"
-);
 unsupported_fn!(
     /// `fmi2GetDirectionalDerivative`.
     fmi2GetDirectionalDerivative(
@@ -487,8 +458,7 @@ unsupported_fn!(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
+pub unsafe fn fmi2DoStep<M: Model>(
     c: fmi2Component,
     currentCommunicationPoint: fmi2Real,
     communicationStepSize: fmi2Real,
@@ -496,7 +466,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> fmi2Status {
     let f = "fmi2DoStep";
     unsafe {
-        guarded(c, f, State::StepComplete as u8, |inst| {
+        guarded::<M>(c, f, State::StepComplete as u8, |inst| {
             let (t, h) = (currentCommunicationPoint, communicationStepSize);
             if !(h > 0.0 && h.is_finite()) {
                 return Err(format!("communicationStepSize must be > 0, got {h}"));
@@ -528,14 +498,13 @@ pub unsafe extern "C" fn fmi2DoStep(
 ///
 /// # Safety
 /// `c` is a live instance; `value` is valid.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
+pub unsafe fn fmi2GetStatus<M: Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2GetStatus", STATUS_STATES, |inst| {
+        guarded::<M>(c, "fmi2GetStatus", STATUS_STATES, |inst| {
             let out = output_slice(value, 1)?;
             match s {
                 STATUS_KIND_DO_STEP => out[0] = inst.last_step_status,
@@ -550,14 +519,13 @@ pub unsafe extern "C" fn fmi2GetStatus(
 ///
 /// # Safety
 /// `c` is a live instance; `value` is valid.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
+pub unsafe fn fmi2GetRealStatus<M: Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2GetRealStatus", STATUS_STATES, |inst| {
+        guarded::<M>(c, "fmi2GetRealStatus", STATUS_STATES, |inst| {
             let out = output_slice(value, 1)?;
             match s {
                 STATUS_KIND_LAST_SUCCESSFUL_TIME => out[0] = inst.time,
@@ -572,14 +540,13 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
+pub unsafe fn fmi2GetIntegerStatus<M: Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2GetIntegerStatus", STATUS_STATES, |_| {
+        guarded::<M>(c, "fmi2GetIntegerStatus", STATUS_STATES, |_| {
             Err(format!(
                 "status kind {s} has no Integer value (FMI 2.0 defines none)"
             ))
@@ -591,14 +558,13 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 ///
 /// # Safety
 /// `c` is a live instance; `value` is valid.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
+pub unsafe fn fmi2GetBooleanStatus<M: Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2GetBooleanStatus", STATUS_STATES, |_| {
+        guarded::<M>(c, "fmi2GetBooleanStatus", STATUS_STATES, |_| {
             let out = output_slice(value, 1)?;
             match s {
                 STATUS_KIND_TERMINATED => out[0] = 0,
@@ -613,17 +579,42 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
+pub unsafe fn fmi2GetStringStatus<M: Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, "fmi2GetStringStatus", STATUS_STATES, |_| {
+        guarded::<M>(c, "fmi2GetStringStatus", STATUS_STATES, |_| {
             Err(format!(
                 "status kind {s}: no asynchronous step is pending (canRunAsynchronuously=\"false\")"
             ))
         })
     }
+}
+
+/// The packager's `corrugation_fmu_model_description`: NUL-terminated UTF-8
+/// `modelDescription.xml`, valid for the library's lifetime (`cell` is the cdylib's own
+/// static); NULL only if generation failed.
+pub fn model_description_text<M: Model>(cell: &'static OnceLock<CString>) -> *const c_char {
+    catch_unwind(|| {
+        cell.get_or_init(|| {
+            CString::new(describe::model_description_xml::<M>()).expect("no NUL in XML")
+        })
+        .as_ptr()
+    })
+    .unwrap_or(std::ptr::null())
+}
+
+/// The packager's `corrugation_fmu_documentation_html`: NUL-terminated UTF-8
+/// `documentation/index.html`, valid for the library's lifetime; NULL only if generation
+/// failed.
+pub fn documentation_text<M: Model>(cell: &'static OnceLock<CString>) -> *const c_char {
+    catch_unwind(|| {
+        cell.get_or_init(|| {
+            CString::new(describe::documentation_html::<M>()).expect("no NUL in HTML")
+        })
+        .as_ptr()
+    })
+    .unwrap_or(std::ptr::null())
 }
