@@ -104,6 +104,11 @@ pub struct CurvingSolution {
     pub iterations: usize,
     /// Continuation steps taken.
     pub steps: usize,
+    /// Friction coefficient μ of the solution.
+    pub mu: f64,
+    /// Steepest flange angle of the wheel profile (rad), for the Nadal limit
+    /// ([`crate::safety::max_flange_angle`]).
+    pub max_flange_angle_rad: f64,
 }
 
 /// One wheelset's contacts: the normal part (reused by the yaw and spin Jacobian columns) and
@@ -121,6 +126,7 @@ pub struct CurvingSolver {
     model: ContactModel,
     settings: SolverSettings,
     h0: f64,
+    max_flange_angle_rad: f64,
 }
 
 /// Longitudinal positions (m, from the car centre) of the wheelsets and bogies.
@@ -134,11 +140,13 @@ impl CurvingSolver {
     pub fn new(vehicle: Vehicle, model: ContactModel, settings: SolverSettings) -> Result<Self> {
         vehicle.validate()?;
         let rigid = model.geometry.rigid_contact(0.0, 0.0)?;
+        let max_flange_angle_rad = crate::safety::max_flange_angle(model.geometry.wheel_profile());
         Ok(Self {
             vehicle,
             model,
             settings,
             h0: rigid.centre_height,
+            max_flange_angle_rad,
         })
     }
 
@@ -452,6 +460,8 @@ impl CurvingSolver {
             axle_boxes,
             iterations,
             steps,
+            mu: v.contact.mu,
+            max_flange_angle_rad: self.max_flange_angle_rad,
         })
     }
 }

@@ -272,6 +272,11 @@ impl ContactGeometry {
         &self.config
     }
 
+    /// The wheel profile (side frame, unplaced).
+    pub fn wheel_profile(&self) -> &Profile {
+        &self.wheel
+    }
+
     /// Nominal rolling radius (m).
     pub fn nominal_radius(&self) -> f64 {
         self.r0

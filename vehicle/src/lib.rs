@@ -15,6 +15,7 @@ pub mod kalker;
 pub mod loads;
 pub mod profile;
 pub mod report;
+pub mod safety;
 pub mod spline;
 pub mod vehicle;
 pub mod wheelset;

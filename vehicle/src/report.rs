@@ -4,6 +4,7 @@
 
 use crate::curving::CurvingSolution;
 use crate::geometry::{RigidContact, Side};
+use crate::safety::{wheel_figures, FigureSettings, WheelFigures};
 use crate::wheelset::ContactState;
 use serde::Serialize;
 use std::fmt::Write;
@@ -207,6 +208,26 @@ pub struct ContactReport {
     pub creepage: [f64; 3],
     /// Hertz semi-axes [a (rolling direction), b] (mm).
     pub semi_axes_mm: [f64; 2],
+    /// Y/Q of the wheel (all its points): Y lateral toward the rail's field side, Q downward,
+    /// track axes ([`crate::safety`]).
+    pub y_over_q: f64,
+    /// Nadal limit (tan δ − μ)/(1 + μ tan δ) at `nadal_angle_deg` and the solution's μ.
+    pub nadal_limit: f64,
+    /// `nadal_limit − y_over_q` (> 0: below the flange-climbing limit).
+    pub nadal_margin: f64,
+    /// Angle of the Nadal limit: the profile's steepest flange angle, or the contact's own
+    /// angle if steeper (deg).
+    pub nadal_angle_deg: f64,
+    /// Some point of this wheel is above the flange-contact angle.
+    pub flange_contact: bool,
+    /// Wear number Tγ = Σ |F_x ξ| + |F_y η| (N; no spin moment).
+    pub wear_number_n: f64,
+    /// The paper's friction work rate H = μ N |ψ| v (W).
+    pub friction_work_rate_w: f64,
+    /// Y: lateral force of the wheel on the rail, toward the field side (N).
+    pub lateral_force_y_n: f64,
+    /// Q: vertical force of the wheel on the rail, downward (N).
+    pub vertical_force_q_n: f64,
     /// Every contact point on this wheel (the first is the one reported above).
     pub points: Vec<PointReport>,
 }
@@ -255,6 +276,10 @@ pub struct CurveReport {
     pub speed_kmh: f64,
     pub cant_mm: f64,
     pub gauge_mm: f64,
+    /// Friction coefficient of the solution.
+    pub mu: f64,
+    /// Steepest flange angle of the wheel profile, where the Nadal limit is taken (deg).
+    pub max_flange_angle_deg: f64,
     pub wheelsets: Vec<WheelsetReport>,
     pub bogies_lateral_mm: [f64; 2],
     pub bogies_yaw_mrad: [f64; 2],
@@ -271,9 +296,15 @@ fn sign(v: f64) -> i32 {
     }
 }
 
-fn contact_report(points: &[&ContactState]) -> ContactReport {
+fn contact_report(
+    side: Side,
+    points: &[&ContactState],
+    angle_of_attack_rad: f64,
+    settings: &FigureSettings,
+) -> ContactReport {
     let mut pts: Vec<&ContactState> = points.to_vec();
     pts.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));
+    let f: WheelFigures = wheel_figures(side, &pts, angle_of_attack_rad, settings);
     let Some(p) = pts.first() else {
         return ContactReport {
             contact_angle_deg: 0.0,
@@ -286,6 +317,15 @@ fn contact_report(points: &[&ContactState]) -> ContactReport {
             rolling_radius_mm: 0.0,
             creepage: [0.0; 3],
             semi_axes_mm: [0.0; 2],
+            y_over_q: f.y_over_q,
+            nadal_limit: f.nadal_limit,
+            nadal_margin: f.nadal_margin,
+            nadal_angle_deg: f.nadal_angle_deg,
+            flange_contact: f.flange_contact,
+            wear_number_n: f.wear_number_n,
+            friction_work_rate_w: f.friction_work_rate_w,
+            lateral_force_y_n: f.lateral_force_y_n,
+            vertical_force_q_n: f.vertical_force_q_n,
             points: vec![],
         };
     };
@@ -300,6 +340,15 @@ fn contact_report(points: &[&ContactState]) -> ContactReport {
         rolling_radius_mm: p.point.rolling_radius * 1e3,
         creepage: [p.creepage.longitudinal, p.creepage.lateral, p.creepage.spin],
         semi_axes_mm: [p.semi_axes.0 * 1e3, p.semi_axes.1 * 1e3],
+        y_over_q: f.y_over_q,
+        nadal_limit: f.nadal_limit,
+        nadal_margin: f.nadal_margin,
+        nadal_angle_deg: f.nadal_angle_deg,
+        flange_contact: f.flange_contact,
+        wear_number_n: f.wear_number_n,
+        friction_work_rate_w: f.friction_work_rate_w,
+        lateral_force_y_n: f.lateral_force_y_n,
+        vertical_force_q_n: f.vertical_force_q_n,
         points: pts
             .iter()
             .map(|q| PointReport {
@@ -318,6 +367,12 @@ impl CurveReport {
     /// Builds the report from a solution; `flange_angle` (rad) is the contact angle above which
     /// a point counts as flange contact.
     pub fn new(sol: &CurvingSolution, flange_angle: f64) -> Self {
+        let settings = FigureSettings {
+            mu: sol.mu,
+            speed_mps: sol.curve.speed_mps,
+            max_flange_angle_rad: sol.max_flange_angle_rad,
+            flange_threshold_rad: flange_angle,
+        };
         let wheelsets = (0..4)
             .map(|j| {
                 let w = &sol.state.wheelsets[j];
@@ -328,8 +383,8 @@ impl CurveReport {
                     lateral_displacement_mm: w.y * 1e3,
                     angle_of_attack_mrad: w.yaw * 1e3,
                     contacts: Sides {
-                        high: contact_report(&side(Side::High)),
-                        low: contact_report(&side(Side::Low)),
+                        high: contact_report(Side::High, &side(Side::High), w.yaw, &settings),
+                        low: contact_report(Side::Low, &side(Side::Low), w.yaw, &settings),
                     },
                     axle_box: Sides {
                         high: AxleBoxReport {
@@ -354,6 +409,8 @@ impl CurveReport {
             speed_kmh: sol.curve.speed_mps * 3.6,
             cant_mm: sol.curve.cant_m * 1e3,
             gauge_mm: sol.curve.gauge_m * 1e3,
+            mu: sol.mu,
+            max_flange_angle_deg: sol.max_flange_angle_rad.to_degrees(),
             wheelsets,
             bogies_lateral_mm: [sol.state.bogies[0].0 * 1e3, sol.state.bogies[1].0 * 1e3],
             bogies_yaw_mrad: [sol.state.bogies[0].1 * 1e3, sol.state.bogies[1].1 * 1e3],
@@ -365,9 +422,13 @@ impl CurveReport {
 
     /// One table per wheelset.
     pub fn table(&self) -> String {
-        let mut s = format!(
-            "quasi-static curving: R {:.1} m, {:.1} km/h, cant {:.1} mm, gauge {:.1} mm\n",
-            self.radius_m, self.speed_kmh, self.cant_mm, self.gauge_mm
+        let mut s =
+            format!(
+            "quasi-static curving: R {:.1} m, {:.1} km/h, cant {:.1} mm, gauge {:.1} mm, μ {}\n\
+             Y/Q: wheel on rail, Y toward the field side; Nadal limit at the flange angle {:.1}°; \
+             margin = limit − Y/Q; Tγ = |Fx ξ| + |Fy η|; H = μN|ψ|v\n",
+            self.radius_m, self.speed_kmh, self.cant_mm, self.gauge_mm, self.mu,
+            self.max_flange_angle_deg
         );
         for (j, w) in self.wheelsets.iter().enumerate() {
             let _ = writeln!(
@@ -391,7 +452,7 @@ impl CurveReport {
             );
             let _ = writeln!(
                 s,
-                "  {:<5} {:>8} {:>10} {:>10} {:>10} {:>6} {:>7} {:>5} {:>11} {:>11}",
+                "  {:<5} {:>8} {:>10} {:>10} {:>10} {:>6} {:>7} {:>5} {:>11} {:>11} {:>6} {:>6} {:>7} {:>8} {:>8} flange",
                 "side",
                 "δ °",
                 "N kN",
@@ -401,7 +462,12 @@ impl CurveReport {
                 "α °",
                 "sign",
                 "box V kN",
-                "box L kN"
+                "box L kN",
+                "Y/Q",
+                "Nadal",
+                "margin",
+                "Tγ N",
+                "H W"
             );
             for (name, c, b) in [
                 ("high", &w.contacts.high, &w.axle_box.high),
@@ -409,7 +475,7 @@ impl CurveReport {
             ] {
                 let _ = writeln!(
                     s,
-                    "  {:<5} {:>8.2} {:>10.2} {:>10.2} {:>10.2} {:>6.3} {:>7.1} {:>5} {:>11.2} {:>11.2}",
+                    "  {:<5} {:>8.2} {:>10.2} {:>10.2} {:>10.2} {:>6.3} {:>7.1} {:>5} {:>11.2} {:>11.2} {:>6.3} {:>6.3} {:>7.3} {:>8.1} {:>8.1} {}",
                     name,
                     c.contact_angle_deg,
                     c.normal_force_n / 1e3,
@@ -419,7 +485,13 @@ impl CurveReport {
                     c.traction_angle_deg,
                     c.lateral_creep_sign,
                     b.vertical_n / 1e3,
-                    b.lateral_n / 1e3
+                    b.lateral_n / 1e3,
+                    c.y_over_q,
+                    c.nadal_limit,
+                    c.nadal_margin,
+                    c.wear_number_n,
+                    c.friction_work_rate_w,
+                    if c.flange_contact { "yes" } else { "" }
                 );
                 for p in c.points.iter().skip(1) {
                     let _ = writeln!(
