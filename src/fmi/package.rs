@@ -1,9 +1,11 @@
-//! Packaging our FMU (FMI 2.0 standard §2.4, "FMU Distribution").
+//! Packaging our FMUs (FMI 2.0 standard §2.4, "FMU Distribution").
 //!
-//! The `corrugation-fmu` cdylib (`libcorrugation_fmu.so`) exports, besides the 34 FMI
-//! functions, `corrugation_fmu_model_description()` and `corrugation_fmu_documentation_html()`
-//! (NUL-terminated UTF-8, valid while the library is loaded). [`package`] loads the library,
-//! takes both texts, and writes the archive:
+//! Each FMU cdylib — `corrugation-fmu` (`libcorrugation_fmu.so`, WheelsetTrackStability) and
+//! `corrugation-fmu-curving` (`libcorrugation_fmu_curving.so`, VehicleCurving) — exports,
+//! besides the 34 FMI functions, `corrugation_fmu_model_description()` and
+//! `corrugation_fmu_documentation_html()` (NUL-terminated UTF-8, valid while the library is
+//! loaded; both expanded by the shared `corrugation_fmi2::export_fmi2!`). [`package`] loads
+//! the library, takes both texts, and writes the archive, e.g.:
 //!
 //! ```text
 //! WheelsetTrackStability.fmu
@@ -38,6 +40,16 @@ pub const CDYLIB_FILE_NAME: &str = if cfg!(target_os = "windows") {
     "libcorrugation_fmu.so"
 };
 
+/// The file name cargo gives the `corrugation-fmu-curving` cdylib (the VehicleCurving FMU)
+/// on this platform.
+pub const CURVING_CDYLIB_FILE_NAME: &str = if cfg!(target_os = "windows") {
+    "corrugation_fmu_curving.dll"
+} else if cfg!(target_os = "macos") {
+    "libcorrugation_fmu_curving.dylib"
+} else {
+    "libcorrugation_fmu_curving.so"
+};
+
 /// What [`package`] wrote.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct PackageReport {
@@ -57,7 +69,7 @@ pub struct PackageReport {
 fn exported_texts(so: &Path) -> Result<(String, String)> {
     if !so.is_file() {
         return Err(FmiError::Package(format!(
-            "{} does not exist (build it with `cargo build --release -p corrugation-fmu`)",
+            "{} does not exist (build it with `cargo build --release -p corrugation-fmu -p corrugation-fmu-curving`)",
             so.display()
         )));
     }
