@@ -140,7 +140,7 @@ impl Instance {
     }
 
     /// Runs one FMI call and maps its status, with the lines logged meanwhile.
-    fn call(
+    pub(super) fn call(
         &mut self,
         function: &'static str,
         f: impl FnOnce(&super::library::Functions, *mut c_void) -> c_int,

@@ -32,6 +32,7 @@ pub mod instance;
 pub mod library;
 pub mod model_description;
 pub mod package;
+pub mod state;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
