@@ -329,7 +329,7 @@ impl corrugation_fmi2::Model for Model {
 
     /// One byte: whether the vehicle was fixed.
     fn encode_saved(saved: &Saved) -> Result<Vec<u8>, String> {
-        Ok(vec![saved.frozen.is_some() as u8])
+        Ok(vec![(saved.frozen.is_some() || saved.refreeze) as u8])
     }
 
     fn decode_saved(bytes: &[u8]) -> Result<Saved, String> {

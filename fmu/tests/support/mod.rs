@@ -13,6 +13,9 @@ use corrugation::fmi::package::CDYLIB_FILE_NAME;
 mod common;
 pub use common::SMALL_CONFIG;
 
+pub mod capi;
+pub mod host_state;
+
 /// The workspace root (the parent of fmu/).
 pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -51,4 +54,19 @@ pub fn cdylib() -> PathBuf {
                  this crate's integration tests (crate-type cdylib)"
             )
         })
+}
+
+/// The cdylib named `file` that cargo built with this test (as [`cdylib`]: beside the test
+/// executable or one directory up) — for the curving FMU's tests, `CURVING_CDYLIB_FILE_NAME`.
+pub fn cdylib_named(file: &str) -> PathBuf {
+    let deps = deps_dir();
+    let candidates = [
+        deps.join(file),
+        deps.parent().map(|p| p.join(file)).unwrap_or_default(),
+    ];
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .unwrap_or_else(|| panic!("{file} is in none of {candidates:?}"))
 }
