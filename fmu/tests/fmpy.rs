@@ -3,7 +3,9 @@
 //! (a) `fmpy.validation.validate_fmu` finds no problem;
 //! (b) `fmpy.simulate_fmu` with an input table ramping `tractionAngleHigh` and
 //!     `tractionAngleLow` from 0 to 90 deg records `nUnstable` and `minDampingRatio` equal
-//!     to the library's analysis (`PreparedAnalysis`) at the same inputs.
+//!     to the library's analysis (`PreparedAnalysis`) at the same inputs;
+//! (c) FMU state in fmpy (`FMU2Slave`): save at t1, step on, restore, step again; serialise,
+//!     deserialise into a fresh instance: equal outputs; bad bytes raise (fmi2Error).
 //!
 //! fmpy comes from a virtual environment at `<target>/fmpy-venv` (`.ci/run` creates it; this
 //! test creates it if it is missing, with `python3 -m venv` and `pip install fmpy`, and fails
@@ -12,9 +14,9 @@
 
 mod support;
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
-use support::{cdylib, deps_dir, SMALL_CONFIG};
+use support::python::{fmpy_python, run};
+use support::{cdylib, SMALL_CONFIG};
 
 use corrugation::fmi::archive::TempDir;
 use corrugation::fmi::package::package;
@@ -24,65 +26,6 @@ use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, 
 /// Normal forces set as start values (N).
 const NORMAL_FORCES: [(&str, f64); 2] =
     [("normalForceHigh", 86_000.0), ("normalForceLow", 70_000.0)];
-
-fn run(command: &mut Command) -> Result<String, String> {
-    let shown = format!("{command:?}");
-    let output = command
-        .output()
-        .map_err(|e| format!("cannot run {shown}: {e}"))?;
-    if output.status.success() {
-        Ok(String::from_utf8_lossy(&output.stdout).into_owned())
-    } else {
-        Err(format!(
-            "{shown} failed ({}):\n{}\n{}",
-            output.status,
-            String::from_utf8_lossy(&output.stdout),
-            String::from_utf8_lossy(&output.stderr)
-        ))
-    }
-}
-
-/// The venv's python with fmpy importable, creating the venv if needed.
-fn fmpy_python() -> PathBuf {
-    // target/ = the parent of target/<profile>/.
-    let target = deps_dir()
-        .ancestors()
-        .nth(2)
-        .expect("target/<profile>/deps")
-        .to_path_buf();
-    let venv = target.join("fmpy-venv");
-    let python = venv.join("bin/python");
-    let has_fmpy = |python: &Path| {
-        python.is_file() && run(Command::new(python).args(["-c", "import fmpy"])).is_ok()
-    };
-    if has_fmpy(&python) {
-        return python;
-    }
-    eprintln!(
-        "creating {} with fmpy (python3 -m venv; pip install fmpy)",
-        venv.display()
-    );
-    let created = run(Command::new("python3").arg("-m").arg("venv").arg(&venv)).and_then(|_| {
-        run(Command::new(venv.join("bin/pip")).args([
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "fmpy",
-        ]))
-    });
-    if let Err(reason) = created {
-        panic!(
-            "the fmpy test needs a Python venv with fmpy at {}: {reason}",
-            venv.display()
-        );
-    }
-    assert!(
-        has_fmpy(&python),
-        "fmpy is not importable from {} after installing it",
-        python.display()
-    );
-    python
-}
 
 const SCRIPT: &str = r#"
 import sys
@@ -227,4 +170,22 @@ fn fmpy_validates_and_simulates_the_fmu_like_the_library() {
             report.min_damping_ratio
         );
     }
+}
+
+#[test]
+fn fmpy_saves_restores_and_serialises_the_fmu_state() {
+    let dir = TempDir::new("corrugation-fmpy-state").unwrap();
+    let fmu = dir.path().join("WheelsetTrackStability.fmu");
+    package(&cdylib(), &fmu).unwrap_or_else(|e| panic!("packaging: {e}"));
+    let config_path = dir.path().join("small.toml");
+    std::fs::write(&config_path, SMALL_CONFIG).unwrap();
+    support::python::fmpy_state_check(
+        &fmu,
+        &[
+            format!("configFile=s:{}", config_path.display()),
+            "trackLength=2.4".into(),
+        ],
+        ("tractionAngleHigh", 30.0),
+        &["minDampingRatio", "frequencyAtMin", "mode[1].frequency"],
+    );
 }

@@ -15,6 +15,7 @@ pub use common::SMALL_CONFIG;
 
 pub mod capi;
 pub mod host_state;
+pub mod python;
 
 /// The workspace root (the parent of fmu/).
 pub fn workspace_root() -> PathBuf {
