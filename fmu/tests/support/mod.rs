@@ -11,6 +11,7 @@ use corrugation::fmi::package::CDYLIB_FILE_NAME;
 /// crate's integration tests.
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+#[allow(unused_imports)]
 pub use common::SMALL_CONFIG;
 
 pub mod capi;
