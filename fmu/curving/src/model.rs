@@ -15,7 +15,7 @@
 //!   per vehicle and gauge and shared (`Arc`); unchanged inputs keep the outputs. There is no
 //!   warm start: `CurvingSolver::solve` always runs its continuation from the centred
 //!   wheelsets (the vehicle crate has no entry point that takes an initial state), which
-//!   costs a few milliseconds per step.
+//!   costs a full solve per step (tens of milliseconds).
 //! * A curve the solver cannot solve (no convergence, a wheel without contact) is an error
 //!   with the solver's reason; fmi2Reset makes the instance usable again.
 //! * FMU state: the values, the fixed vehicle, the curve the outputs belong to and the shared
@@ -163,7 +163,7 @@ impl Model {
 /// The rules of use, for the HTML documentation.
 const RULES: [&str; 5] = [
     "vehicle is paper (the built-in A-type metro car) or a vehicle TOML file; mu set through fmi2Set* replaces the vehicle's friction coefficient. Both and gauge are fixed at fmi2ExitInitializationMode; mu then reads back the value used.",
-    "fmi2ExitInitializationMode and every fmi2DoStep solve the quasi-static curving at the current radius, cant and speed (the values at the end of the step), as corrugation curve does; unchanged inputs keep the outputs. The solver of a vehicle and gauge is built once; each solve runs its continuation from the centred wheelsets (no warm start), a few milliseconds.",
+    "fmi2ExitInitializationMode and every fmi2DoStep solve the quasi-static curving at the current radius, cant and speed (the values at the end of the step), as corrugation curve does; unchanged inputs keep the outputs. The solver of a vehicle and gauge is built once; each solve runs its continuation from the centred wheelsets (no warm start), tens of milliseconds.",
     "The outputs without a prefix are the leading wheelset's, under the WheelsetTrackStability FMU's input names (its speed is this FMU's speed input); wheelset[k].* are wheelset k = 1 (leading) … 4.",
     "Bad inputs (NaN, radius <= 0, |cant| > 0.2 m, speed outside 0-150 m/s) and curves the solver cannot solve are fmi2Error with the reason logged; the instance is usable again after fmi2Reset.",
     "FMU state: fmi2GetFMUstate/fmi2SetFMUstate save and restore every variable, the time and the instance state (the solver is shared, never copied); fmi2SerializeFMUstate's bytes restore into another instance, which re-reads the vehicle file and rebuilds the solver when it next steps.",
@@ -255,8 +255,12 @@ impl corrugation_fmi2::Model for Model {
             .as_ref()
             .is_some_and(|s| s.vehicle == vehicle && s.gauge_m == curve.gauge_m);
         if !reusable {
-            events("building the curving solver (contact geometry of the vehicle's profiles at the gauge)");
+            let built = Instant::now();
             let solver = curving_solver(&vehicle, &curve).map_err(|e| format!("curving: {e}"))?;
+            events(&format!(
+                "building the curving solver (contact geometry of the vehicle's profiles at the gauge): {:.1} ms",
+                built.elapsed().as_secs_f64() * 1e3
+            ));
             self.solver = Some(Arc::new(PreparedSolver {
                 vehicle: vehicle.clone(),
                 gauge_m: curve.gauge_m,

@@ -366,3 +366,78 @@ fn state_round_trips_through_our_host_and_the_package_is_complete() {
         &OUTPUTS,
     );
 }
+
+#[test]
+fn docs_list_every_variable() {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/fmu.md");
+    let doc = std::fs::read_to_string(&path).unwrap();
+    let (begin, end) = (
+        "<!-- curving-variables:begin -->\n",
+        "<!-- curving-variables:end -->",
+    );
+    let start = doc.find(begin).expect("begin marker") + begin.len();
+    let stop = doc.find(end).expect("end marker");
+    let table = corrugation_fmu_curving::variables_markdown();
+    if std::env::var_os("CORRUGATION_UPDATE_DOCS").is_some() {
+        std::fs::write(&path, format!("{}{table}{}", &doc[..start], &doc[stop..])).unwrap();
+        return;
+    }
+    assert_eq!(
+        &doc[start..stop],
+        table,
+        "docs/fmu.md is stale: run with CORRUGATION_UPDATE_DOCS=1"
+    );
+}
+
+#[test]
+fn model_description_is_complete() {
+    let xml = corrugation_fmu_curving::model_description_xml();
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let root = doc.root_element();
+    assert_eq!(root.attribute("guid"), Some(corrugation_fmu_curving::GUID));
+    let cs = root
+        .children()
+        .find(|n| n.has_tag_name("CoSimulation"))
+        .unwrap();
+    assert_eq!(cs.attribute("modelIdentifier"), Some("VehicleCurving"));
+    assert_eq!(cs.attribute("canGetAndSetFMUstate"), Some("true"));
+    assert_eq!(cs.attribute("canSerializeFMUstate"), Some("true"));
+    let names: Vec<&str> = root
+        .descendants()
+        .filter(|n| n.has_tag_name("ScalarVariable"))
+        .filter_map(|n| n.attribute("name"))
+        .collect();
+    // DESIGN.md §6, and the stability FMU's inputs but `speed` (this FMU's input).
+    for contract in [
+        "vehicle",
+        "mu",
+        "radius",
+        "cant",
+        "speed",
+        "normalForceHigh",
+        "normalForceLow",
+        "contactAngleHigh",
+        "contactAngleLow",
+        "tractionAngleHigh",
+        "tractionAngleLow",
+        "lateralCreepSignHigh",
+        "lateralCreepSignLow",
+        "longitudinalCreepSignHigh",
+        "longitudinalCreepSignLow",
+        "saturationHigh",
+        "saturationLow",
+        "contactPositionsGiven",
+        "wheelPositionHigh",
+        "wheelPositionLow",
+        "lateralDisplacement",
+        "angleOfAttack",
+        "yOverQHigh",
+        "yOverQLow",
+        "wheelset[1].yOverQHigh",
+        "wheelset[4].angleOfAttack",
+    ] {
+        assert!(names.contains(&contract), "{contract}");
+    }
+    assert!(corrugation_fmu_curving::documentation_html()
+        .contains("<code>wheelset[4].yOverQLow</code>"));
+}
