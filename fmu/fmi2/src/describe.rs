@@ -8,7 +8,10 @@
 //! ([`crate::Interface::guid`]); a test of each FMU checks that it equals
 //! [`guid_of_interface`].
 
+use std::ffi::{c_char, CString};
 use std::fmt::Write as _;
+use std::panic::catch_unwind;
+use std::sync::OnceLock;
 
 use crate::table::{BaseType, Bounds, Causality, Start, Variability, Variable};
 use crate::types::LOG_CATEGORIES;
@@ -313,6 +316,28 @@ pub fn variables_markdown<M: Model>() -> String {
         writeln!(m, "\n{}", M::INTERFACE.markdown_footnote).unwrap();
     }
     m
+}
+
+/// The packager's `corrugation_fmu_model_description`: NUL-terminated UTF-8
+/// `modelDescription.xml`, valid for the library's lifetime (`cell` is the cdylib's own
+/// static); NULL only if generation failed.
+pub fn model_description_text<M: Model>(cell: &'static OnceLock<CString>) -> *const c_char {
+    catch_unwind(|| {
+        cell.get_or_init(|| CString::new(model_description_xml::<M>()).expect("no NUL in XML"))
+            .as_ptr()
+    })
+    .unwrap_or(std::ptr::null())
+}
+
+/// The packager's `corrugation_fmu_documentation_html`: NUL-terminated UTF-8
+/// `documentation/index.html`, valid for the library's lifetime; NULL only if generation
+/// failed.
+pub fn documentation_text<M: Model>(cell: &'static OnceLock<CString>) -> *const c_char {
+    catch_unwind(|| {
+        cell.get_or_init(|| CString::new(documentation_html::<M>()).expect("no NUL in HTML"))
+            .as_ptr()
+    })
+    .unwrap_or(std::ptr::null())
 }
 
 #[cfg(test)]

@@ -26,7 +26,7 @@ macro_rules! export_fmi2 {
         #[no_mangle]
         pub extern "C" fn corrugation_fmu_model_description() -> *const ::std::ffi::c_char {
             static XML: ::std::sync::OnceLock<::std::ffi::CString> = ::std::sync::OnceLock::new();
-            $crate::imp::model_description_text::<$model>(&XML)
+            $crate::describe::model_description_text::<$model>(&XML)
         }
 
         /// NUL-terminated UTF-8 `documentation/index.html`, valid for the library's lifetime;
@@ -34,7 +34,7 @@ macro_rules! export_fmi2 {
         #[no_mangle]
         pub extern "C" fn corrugation_fmu_documentation_html() -> *const ::std::ffi::c_char {
             static HTML: ::std::sync::OnceLock<::std::ffi::CString> = ::std::sync::OnceLock::new();
-            $crate::imp::documentation_text::<$model>(&HTML)
+            $crate::describe::documentation_text::<$model>(&HTML)
         }
 
         /// `fmi2SetDebugLogging` (the body is `corrugation_fmi2::imp::fmi2SetDebugLogging`).

@@ -5,9 +5,8 @@
 
 #![allow(non_snake_case)]
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CStr};
 use std::panic::catch_unwind;
-use std::sync::OnceLock;
 
 use crate::instance::{
     guarded, input_slice, output_slice, resource_dir_from_uri, unsupported, Instance, Log, State,
@@ -15,7 +14,7 @@ use crate::instance::{
 };
 use crate::table::Values;
 use crate::types::*;
-use crate::{describe, Model};
+use crate::Model;
 
 /// `fmi2GetTypesPlatform`: `"default"`.
 pub fn fmi2GetTypesPlatform() -> *const c_char {
@@ -591,30 +590,4 @@ pub unsafe fn fmi2GetStringStatus<M: Model>(
             ))
         })
     }
-}
-
-/// The packager's `corrugation_fmu_model_description`: NUL-terminated UTF-8
-/// `modelDescription.xml`, valid for the library's lifetime (`cell` is the cdylib's own
-/// static); NULL only if generation failed.
-pub fn model_description_text<M: Model>(cell: &'static OnceLock<CString>) -> *const c_char {
-    catch_unwind(|| {
-        cell.get_or_init(|| {
-            CString::new(describe::model_description_xml::<M>()).expect("no NUL in XML")
-        })
-        .as_ptr()
-    })
-    .unwrap_or(std::ptr::null())
-}
-
-/// The packager's `corrugation_fmu_documentation_html`: NUL-terminated UTF-8
-/// `documentation/index.html`, valid for the library's lifetime; NULL only if generation
-/// failed.
-pub fn documentation_text<M: Model>(cell: &'static OnceLock<CString>) -> *const c_char {
-    catch_unwind(|| {
-        cell.get_or_init(|| {
-            CString::new(describe::documentation_html::<M>()).expect("no NUL in HTML")
-        })
-        .as_ptr()
-    })
-    .unwrap_or(std::ptr::null())
 }
