@@ -7,8 +7,8 @@
 //! * [`instance`] — logger, state machine, `catch_unwind` guard around every call;
 //! * [`imp`] — the bodies of the 34 FMI functions;
 //! * [`state`] — FMU state: get/set/free and the serialised byte format;
-//! * [`describe`] — modelDescription.xml, documentation/index.html (and their C exports for the packager), the docs table and the
-//!   GUID, all from the model's variable table;
+//! * [`describe`] — modelDescription.xml, documentation/index.html (and their C exports for
+//!   the packager), the docs table and the GUID, all from the model's variable table;
 //! * [`export_fmi2!`] — expands the `#[no_mangle]` C exports for one model type in the
 //!   cdylib crate that invokes it (each FMU is its own cdylib, so each has its own symbols).
 //!
