@@ -3,7 +3,9 @@
 //!
 //! The C logger is variadic; the FMU always calls it with the format "%s" and one string
 //! argument, so the test logger is a plain `extern "C"` function of six arguments adapted by
-//! `logger_from_fixed_arity` (sound on x86-64 System V and AArch64 Linux, see its doc).
+//! `logger_from_fixed_arity` (sound on x86-64 System V and AArch64 Linux, see its doc); the
+//! recorder and logger are the shared harness's (`support::capi`, also used by the FMU-state
+//! tests and the curving FMU's tests).
 //!
 //! Full model solves take seconds even on the small configuration used here, so the tests
 //! share one library reference solve and change mostly the friction state (cheap). The
@@ -12,9 +14,10 @@
 
 mod support;
 
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, OnceLock};
+use support::capi::{callbacks, LogLine, Recorder};
 use support::SMALL_CONFIG;
 
 use corrugation::stability::{
@@ -39,55 +42,11 @@ fn small_config_path() -> &'static PathBuf {
     })
 }
 
-/// One recorded log call.
-#[derive(Debug, Clone)]
-struct LogLine {
-    instance: String,
-    status: fmi2Status,
-    category: String,
-    message: String,
-}
-
-#[derive(Default)]
-struct Recorder {
-    lines: Mutex<Vec<LogLine>>,
-}
-
-unsafe extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    instance: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-    arg1: *const c_char,
-) {
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p).to_string_lossy().into_owned() };
-    let format = text(message);
-    assert_eq!(format, "%s", "the FMU always logs through \"%s\"");
-    let recorder = unsafe { &*(env as *const Recorder) };
-    recorder.lines.lock().unwrap().push(LogLine {
-        instance: text(instance),
-        status,
-        category: text(category),
-        message: text(arg1),
-    });
-}
-
 /// An instance with its recorder; freed on drop.
 struct Fmu {
     c: fmi2Component,
     recorder: Box<Recorder>,
     _callbacks: Box<fmi2CallbackFunctions>,
-}
-
-fn callbacks(recorder: &Recorder) -> Box<fmi2CallbackFunctions> {
-    Box::new(fmi2CallbackFunctions {
-        logger: logger_from_fixed_arity(record),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: recorder as *const Recorder as *mut c_void,
-    })
 }
 
 /// Instantiates with `guid`; `Err` carries the log when fmi2Instantiate returned NULL.

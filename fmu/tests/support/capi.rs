@@ -115,6 +115,18 @@ unsafe extern "C" fn record(
     });
 }
 
+/// Callback functions whose logger records into `recorder` (which must outlive the
+/// instance).
+pub fn callbacks(recorder: &Recorder) -> Box<fmi2CallbackFunctions> {
+    Box::new(fmi2CallbackFunctions {
+        logger: logger_from_fixed_arity(record),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: recorder as *const Recorder as *mut c_void,
+    })
+}
+
 /// An instance with its recorder; freed on drop.
 pub struct Inst<'a> {
     pub api: &'a Api,
@@ -136,13 +148,7 @@ impl<'a> Inst<'a> {
     /// fmi2Instantiate with `guid`; `Err` carries the log when it returned NULL.
     pub fn with_guid(api: &'a Api, name: &str, guid: &str) -> Result<Inst<'a>, Vec<LogLine>> {
         let recorder = Box::<Recorder>::default();
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: logger_from_fixed_arity(record),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*recorder as *const Recorder as *mut c_void,
-        });
+        let callbacks = callbacks(&recorder);
         let (name, guid) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
         let c = unsafe {
             (api.instantiate)(
