@@ -17,8 +17,9 @@
 //! contact angle that keeps each contact on its prepared nodes re-forms the contact terms on
 //! the cached modes (a low-rank update of the complex eigenproblem); a contact angle that
 //! moves a contact onto other nodes rebuilds. Unchanged inputs re-use the outputs as they are.
-//! fmi2Reset keeps the cache (it depends only on what it was built from, which `reusable_for`
-//! compares).
+//! The instance keeps the two prepared analyses it used last, and fmi2Reset keeps them (each
+//! depends only on what it was built from, which `reusable_for` compares): a host that
+//! resets to the start values and sets its own inputs again builds nothing.
 //!
 //! FMU state ([`corrugation_fmi2::state`]): the values, and here the fixed configuration, the
 //! point the outputs were computed from and the prepared analysis, an `Arc` shared by the
@@ -62,9 +63,16 @@ pub struct Model {
     resource_dir: Option<PathBuf>,
     /// The effective configuration, fixed at fmi2ExitInitializationMode.
     frozen: Option<StabilityConfig>,
-    prepared: Option<Arc<PreparedAnalysis>>,
+    /// The prepared analyses last used, most recent first (at most [`PREPARED_KEPT`]).
+    prepared: Vec<Arc<PreparedAnalysis>>,
     analysed: Option<AnalysedPoint>,
 }
+
+/// Prepared analyses an instance keeps: two, so that a host which alternates between two
+/// operating points on different mesh nodes — typically fmi2Reset, the start values analysed
+/// at initialisation, then its own inputs again — builds each once instead of at every reset
+/// (≈ 10–40 s a build at the defaults). Each holds the model's real modes (≈ 100 MB).
+const PREPARED_KEPT: usize = 2;
 
 /// What an FMU state keeps of the model besides the values (see the module documentation).
 #[derive(Debug, Clone)]
@@ -83,7 +91,7 @@ impl Model {
             values: Values::start(variables()),
             resource_dir,
             frozen: None,
-            prepared: None,
+            prepared: Vec::new(),
             analysed: None,
         }
     }
@@ -103,7 +111,7 @@ impl Model {
     /// Whether the prepared analysis of this instance is the same allocation as `other`'s
     /// (FMU states share it, never copy it).
     pub fn shares_prepared_with(&self, other: &Model) -> bool {
-        match (&self.prepared, &other.prepared) {
+        match (self.prepared.first(), other.prepared.first()) {
             (Some(a), Some(b)) => Arc::ptr_eq(a, b),
             _ => false,
         }
@@ -273,19 +281,24 @@ impl Model {
         let start = Instant::now();
         let reusable = self
             .prepared
-            .as_ref()
-            .is_some_and(|p| p.reusable_for(config, op));
-        if reusable {
-            events(
-                "friction state, normal forces, speed or contact angles (on the prepared contact nodes) changed: re-using the prepared real modes",
-            );
-        } else {
-            events("building the model and extracting its real modes (configuration changed, or a contact moved off its prepared mesh nodes)");
-            let mut progress = |p: corrugation::eigen::Progress| events(&p.to_string());
-            self.prepared = None;
-            self.prepared = Some(Arc::new(PreparedAnalysis::new(config, op, &mut progress)?));
-        }
-        let prepared = self.prepared.as_ref().expect("prepared above");
+            .iter()
+            .position(|p| p.reusable_for(config, op));
+        let prepared = match reusable {
+            Some(k) => {
+                events(
+                    "friction state, normal forces, speed or contact angles (on the prepared contact nodes) changed: re-using the prepared real modes",
+                );
+                self.prepared.remove(k)
+            }
+            None => {
+                events("building the model and extracting its real modes (configuration changed, or a contact moved off its prepared mesh nodes)");
+                let mut progress = |p: corrugation::eigen::Progress| events(&p.to_string());
+                self.prepared.truncate(PREPARED_KEPT - 1);
+                Arc::new(PreparedAnalysis::new(config, op, &mut progress)?)
+            }
+        };
+        self.prepared.insert(0, prepared);
+        let prepared = &self.prepared[0];
         // The outputs carry shares of the unstable and the least-damped modes only.
         let report = prepared.analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)?;
         self.write_outputs(&report);
@@ -417,7 +430,7 @@ impl corrugation_fmi2::Model for Model {
         Saved {
             frozen: self.frozen.clone(),
             analysed: self.analysed.clone(),
-            prepared: self.prepared.clone(),
+            prepared: self.prepared.first().cloned(),
             refreeze: false,
         }
     }
@@ -425,7 +438,9 @@ impl corrugation_fmi2::Model for Model {
     fn restore(&mut self, saved: &Saved, events: &mut dyn FnMut(&str)) -> Result<(), String> {
         self.analysed = saved.analysed.clone();
         if let Some(prepared) = &saved.prepared {
-            self.prepared = Some(Arc::clone(prepared));
+            self.prepared.retain(|p| !Arc::ptr_eq(p, prepared));
+            self.prepared.insert(0, Arc::clone(prepared));
+            self.prepared.truncate(PREPARED_KEPT);
         }
         self.frozen = if saved.refreeze {
             events("restoring a deserialised state: the configuration is derived again from the parameters");

@@ -658,6 +658,32 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
     assert!(fmu
         .last_error()
         .contains("communicationStepSize must be > 0"));
+
+    // Issue 22: a reset back to the start values (the default contacts, prepared first) and
+    // then the host's inputs again (prepared in step 3) re-use both prepared analyses: no
+    // rebuild at each reset.
+    assert_eq!(unsafe { fmi2Reset(fmu.c) }, fmi2Status::Ok);
+    assert_eq!(
+        fmu.set_string("configFile", small_config_path().to_str().unwrap()),
+        fmi2Status::Ok
+    );
+    assert_eq!(fmu.set_real("mu", 0.35), fmi2Status::Ok);
+    assert_eq!(
+        unsafe { fmi2EnterInitializationMode(fmu.c) },
+        fmi2Status::Ok
+    );
+    let mark = fmu.log().len();
+    assert!(solved(unsafe { fmi2ExitInitializationMode(fmu.c) }));
+    assert_eq!(fmu.set_real("contactAngleHigh", 3.1), fmi2Status::Ok);
+    assert!(solved(unsafe { fmi2DoStep(fmu.c, 0.0, 1.0, 0) }));
+    let events = fmu.events_since(mark);
+    assert!(
+        events.iter().all(|e| !e.contains("building the model")),
+        "{events:?}"
+    );
+    assert_eq!(events.iter().filter(|e| e.contains("re-using")).count(), 2);
+    fmu.outputs()
+        .assert_matches(&Outputs::of(&moved), "after the second reset");
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, fmi2Status::Ok);
 }
 
