@@ -71,7 +71,8 @@ pub struct Model {
 /// Prepared analyses an instance keeps: two, so that a host which alternates between two
 /// operating points on different mesh nodes — typically fmi2Reset, the start values analysed
 /// at initialisation, then its own inputs again — builds each once instead of at every reset
-/// (≈ 10–40 s a build at the defaults). Each holds the model's real modes (≈ 100 MB).
+/// (≈ 10–40 s a build at the defaults). Each holds the model, its real modes and the projected
+/// matrices.
 const PREPARED_KEPT: usize = 2;
 
 /// What an FMU state keeps of the model besides the values (see the module documentation).
