@@ -124,67 +124,100 @@ impl GeometryReport {
         s
     }
 
-    /// SVG plot of both contact angles against y, written by hand.
+    /// SVG plot of both contact angles against y (paper Fig. 5 style), drawn with the
+    /// `plotters` SVG backend: axes with ticks and units, one line per wheel, a legend. A
+    /// drawing failure gives an SVG that says so in its text.
     pub fn svg(&self) -> String {
-        let (w, h, ml, mr, mt, mb) = (640.0, 420.0, 60.0, 20.0, 30.0, 50.0);
-        let ys: Vec<f64> = self.rows.iter().map(|r| r.y_mm).collect();
-        let (x0, x1) = (
-            ys.iter().cloned().fold(f64::INFINITY, f64::min),
-            ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        );
-        let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+        let size = (640, 420);
+        let mut s = String::new();
+        match self.draw_svg(&mut s, size) {
+            Ok(()) => s,
+            Err(e) => format!(
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\"><text x=\"10\" y=\"20\">contact angle plot failed: {}</text></svg>\n",
+                size.0,
+                size.1,
+                e.to_string().replace('&', "&amp;").replace('<', "&lt;")
+            ),
+        }
+    }
+
+    fn draw_svg(
+        &self,
+        out: &mut String,
+        size: (u32, u32),
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        use plotters::prelude::*;
+        let ys = self.rows.iter().map(|r| r.y_mm).filter(|y| y.is_finite());
+        let x0 = ys.clone().fold(f64::INFINITY, f64::min);
+        let x1 = ys.fold(f64::NEG_INFINITY, f64::max);
+        let (x0, x1) = if !x0.is_finite() {
+            (0.0, 1.0)
+        } else if x1 > x0 {
+            (x0, x1)
+        } else {
+            (x0, x0 + 1.0)
+        };
         let dmax = self
             .rows
             .iter()
             .flat_map(|r| [r.contact_angle_high_deg, r.contact_angle_low_deg])
+            .filter(|d| d.is_finite())
             .fold(1.0f64, f64::max);
         let y1 = (dmax / 10.0).ceil() * 10.0;
-        let px = |x: f64| ml + (x - x0) / (x1 - x0) * (w - ml - mr);
-        let py = |d: f64| h - mb - d / y1 * (h - mt - mb);
-        let mut s = format!(
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+        let root = SVGBackend::with_string(out, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        let title = format!(
+            "Contact angle vs lateral displacement ({} / {}, gauge {:.0} mm)",
+            self.wheel, self.rail, self.gauge_mm
         );
-        let _ = writeln!(s, "<text x=\"{}\" y=\"18\" text-anchor=\"middle\">Contact angle vs lateral displacement ({} / {}, gauge {:.0} mm)</text>", w / 2.0, self.wheel, self.rail, self.gauge_mm);
-        for i in 0..=5 {
-            let d = y1 * i as f64 / 5.0;
-            let _ = writeln!(s, "<line x1=\"{ml}\" x2=\"{}\" y1=\"{:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{d:.0}</text>", w - mr, py(d), py(d), ml - 6.0, py(d) + 4.0);
-        }
-        for i in 0..=6 {
-            let x = x0 + (x1 - x0) * i as f64 / 6.0;
-            let _ = writeln!(s, "<line x1=\"{:.1}\" x2=\"{:.1}\" y1=\"{mt}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{x:.1}</text>", px(x), px(x), h - mb, px(x), h - mb + 16.0);
-        }
-        let _ = writeln!(s, "<rect x=\"{ml}\" y=\"{mt}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>", w - ml - mr, h - mt - mb);
-        let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">lateral displacement y (mm, toward the high rail)</text>", w / 2.0, h - 12.0);
-        let _ = writeln!(s, "<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">contact angle (deg)</text>", h / 2.0, h / 2.0);
-        for (label, color, get) in [
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x0..x1, 0.0..y1)?;
+        chart
+            .configure_mesh()
+            .x_desc("lateral displacement y (mm, toward the high rail)")
+            .y_desc("contact angle δ (deg)")
+            .x_label_formatter(&|v| format!("{v:.1}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 14))
+            .draw()?;
+        let high = RGBColor(0xc0, 0x39, 0x2b);
+        let low = RGBColor(0x24, 0x71, 0xa3);
+        for (label, colour, get) in [
             (
                 "high (outer) wheel",
-                "#c0392b",
+                high,
                 (|r: &GeometryRow| r.contact_angle_high_deg) as fn(&GeometryRow) -> f64,
             ),
-            ("low (inner) wheel", "#2471a3", |r: &GeometryRow| {
+            ("low (inner) wheel", low, |r: &GeometryRow| {
                 r.contact_angle_low_deg
             }),
         ] {
-            let pts: Vec<String> = self
+            let points = self
                 .rows
                 .iter()
-                .map(|r| format!("{:.1},{:.1}", px(r.y_mm), py(get(r))))
-                .collect();
-            let _ = writeln!(
-                s,
-                "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"1.5\" points=\"{}\"/>",
-                pts.join(" ")
-            );
-            let ly = if color == "#c0392b" {
-                mt + 18.0
-            } else {
-                mt + 34.0
-            };
-            let _ = writeln!(s, "<line x1=\"{}\" x2=\"{}\" y1=\"{ly}\" y2=\"{ly}\" stroke=\"{color}\" stroke-width=\"2\"/><text x=\"{}\" y=\"{}\">{label}</text>", ml + 10.0, ml + 34.0, ml + 40.0, ly + 4.0);
+                .map(|r| (r.y_mm, get(r)))
+                .filter(|(y, d)| y.is_finite() && d.is_finite());
+            chart
+                .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
         }
-        s.push_str("</svg>\n");
-        s
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 13))
+            .draw()?;
+        root.present()?;
+        Ok(())
     }
 }
 
