@@ -17,12 +17,16 @@ use super::fmu::{build_cdylib, default_fmu_path, exe_context, FMU_FILE_NAME};
 use super::stability::{load_config, progress_on_stderr};
 use super::{finite, to_json, write_file, CliError, CliResult};
 use crate::fmi::package::package;
+use crate::report::run_page;
 use crate::run::{
     analyse_in_process, analyse_with_fmu, verdict, CurveInput, FmuRequest, Route, RunReport,
+    StabilityOutcome,
 };
 use crate::stability::curving_point::{check_contact_positions, CONTACT_POSITION_TOLERANCE_MM};
 use crate::stability::plot::{damping_panels_svg, Panel};
-use crate::stability::{curve_operating_point, Fidelity, StabilityConfig};
+use crate::stability::{
+    curve_operating_point, Fidelity, PreparedAnalysis, StabilityConfig, StabilityReport,
+};
 
 /// The long help of `corrugation run`.
 pub const LONG_ABOUT: &str = "\
@@ -67,7 +71,11 @@ frequency_at_min_hz, wavelength_at_min_m, low_rail_share_at_min, high_rail_share
 unstable_modes, modes (every mode; null through the FMU), verdict {stable, prone_rail,
 wavelength_m, margin, text}, warnings, seconds). --out DIR writes DIR/report.json,
 DIR/curving.csv (one row per wheelset and wheel), DIR/modes.csv (every mode in-process, the
-unstable modes the FMU reports otherwise) and DIR/damping.svg (ξ against f).
+unstable modes the FMU reports otherwise), DIR/damping.svg (ξ against f) and DIR/report.html
+(the page of --html FILE: one self-contained HTML page with the verdict, the inputs, the
+curving table, the profiles, ξ against f of every mode and the least-damped unstable mode in
+3-D; through the FMU, whose outputs hold neither every mode nor a shape, the page's spectrum
+and shape come from the library run in this process as well, and the page says so).
 
 Time: under a minute at the defaults on two cores; component modes are cached on disk
 ($CORRUGATION_CACHE_DIR, else ~/.cache/corrugation), so repeated runs are faster.
@@ -119,9 +127,16 @@ pub struct RunArgs {
     /// Print the report as JSON on stdout instead of the text.
     #[arg(long)]
     json: bool,
-    /// Also write report.json, curving.csv, modes.csv and damping.svg into this directory.
+    /// Also write report.json, curving.csv, modes.csv, damping.svg and report.html into this
+    /// directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Also write the report as one self-contained HTML page (works offline): verdict,
+    /// inputs, curving table, profiles with the contacts, ξ against f of every mode, the
+    /// least-damped unstable mode in 3-D. Through the FMU, the page's spectrum and mode shape
+    /// come from the library run in this process as well (the FMU outputs neither).
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
 }
 
 impl RunArgs {
@@ -190,6 +205,25 @@ fn locate_fmu(given: Option<&Path>) -> Result<(PathBuf, bool), CliError> {
 /// Runs the pipeline the arguments describe and returns its report (nothing printed on
 /// stdout; progress and packaging notes on stderr). Cheap input checks come first.
 pub fn report(args: &RunArgs) -> Result<RunReport, CliError> {
+    report_and_library(args, false).map(|(report, _)| report)
+}
+
+/// The library's analysis of a run's operating point: the model and its full report (every
+/// mode, the unstable mode shapes), for the HTML page.
+pub struct LibraryRun {
+    /// The prepared model.
+    pub prepared: PreparedAnalysis,
+    /// Its report at the configuration's μ.
+    pub report: StabilityReport,
+}
+
+/// [`report`], and with `library` also the library's analysis of the same operating point:
+/// on the in-process route the run's own, through the FMU a second analysis in this process
+/// (timed as `seconds.page_library`).
+pub fn report_and_library(
+    args: &RunArgs,
+    library: bool,
+) -> Result<(RunReport, Option<LibraryRun>), CliError> {
     let started = Instant::now();
     let curve = Curve {
         radius_m: finite("--radius-m", args.radius_m)?,
@@ -238,7 +272,19 @@ pub fn report(args: &RunArgs) -> Result<RunReport, CliError> {
     };
 
     let t = Instant::now();
+    let mut library_run = None;
     let (route, stability, fmu_info, fmu_packaged) = match &fmu {
+        None if library => {
+            let mut progress = progress_on_stderr(Instant::now());
+            let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
+            let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
+            if t.elapsed().as_secs_f64() > 1.0 {
+                eprintln!();
+            }
+            let outcome = StabilityOutcome::from_report(report.clone());
+            library_run = Some(LibraryRun { prepared, report });
+            (Route::InProcess, outcome, None, false)
+        }
         None => {
             let mut progress = progress_on_stderr(Instant::now());
             let outcome = analyse_in_process(&config, &op, &mut progress);
@@ -263,6 +309,17 @@ pub fn report(args: &RunArgs) -> Result<RunReport, CliError> {
         }
     };
     seconds.insert("stability".to_string(), t.elapsed().as_secs_f64());
+    if library && library_run.is_none() {
+        let t = Instant::now();
+        if std::io::stderr().is_terminal() {
+            eprintln!("the page's spectrum and mode shape: analysing in this process as well …");
+        }
+        let mut progress = progress_on_stderr(Instant::now());
+        let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
+        let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
+        library_run = Some(LibraryRun { prepared, report });
+        seconds.insert("page_library".to_string(), t.elapsed().as_secs_f64());
+    }
     let mut stability = stability;
     for (side, check) in ["high", "low"].iter().zip(&contact_positions) {
         if check.difference_mm() > CONTACT_POSITION_TOLERANCE_MM {
@@ -275,7 +332,7 @@ pub fn report(args: &RunArgs) -> Result<RunReport, CliError> {
     }
     let verdict = verdict(&stability.verdict_input(op.speed_mps));
     seconds.insert("total".to_string(), started.elapsed().as_secs_f64());
-    Ok(RunReport {
+    let run = RunReport {
         route,
         fmu: fmu_info,
         fmu_packaged,
@@ -294,7 +351,8 @@ pub fn report(args: &RunArgs) -> Result<RunReport, CliError> {
         stability,
         verdict,
         seconds,
-    })
+    };
+    Ok((run, library_run))
 }
 
 /// The stability model places the contacts on the profiles the vehicle ran on: `config`
@@ -329,13 +387,27 @@ fn adopt_vehicle_profiles(config: &mut StabilityConfig, vehicle: &Vehicle) -> Re
 
 /// Runs the command.
 pub fn run(args: &RunArgs) -> CliResult {
-    let report = report(args)?;
+    if let Some(path) = &args.html {
+        check_parent("--html", path)?;
+    }
+    let want_page = args.html.is_some() || args.out.is_some();
+    let (report, library) = report_and_library(args, want_page)?;
     let json = to_json(&report)?;
+    let page = match &library {
+        Some(l) => Some(run_page(&report, &l.prepared, &l.report).map_err(CliError)?),
+        None => None,
+    };
+    if let Some((path, page)) = args.html.as_ref().zip(page.as_ref()) {
+        write_file(path, page)?;
+    }
     if let Some(dir) = &args.out {
         write_file(&dir.join("report.json"), &(json.clone() + "\n"))?;
         write_file(&dir.join("curving.csv"), &curving_csv(&report.curving))?;
         write_file(&dir.join("modes.csv"), &modes_csv(&report))?;
         write_file(&dir.join("damping.svg"), &damping_svg(&report))?;
+        if let Some(page) = &page {
+            write_file(&dir.join("report.html"), page)?;
+        }
     }
     if args.json {
         println!("{json}");
@@ -347,7 +419,7 @@ pub fn run(args: &RunArgs) -> CliResult {
     }
     if let Some(dir) = &args.out {
         let note = format!(
-            "wrote report.json, curving.csv, modes.csv and damping.svg to {}",
+            "wrote report.json, curving.csv, modes.csv, damping.svg and report.html to {}",
             dir.display()
         );
         if args.json {
@@ -357,6 +429,18 @@ pub fn run(args: &RunArgs) -> CliResult {
         }
     }
     Ok(())
+}
+
+/// A file to be written after the analysis must have an existing directory: checked first.
+pub fn check_parent(flag: &str, path: &Path) -> CliResult {
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => Err(CliError(format!(
+            "{flag} {}: no such directory {}",
+            path.display(),
+            dir.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 fn sign(s: f64) -> &'static str {

@@ -104,6 +104,11 @@ pub struct StabilityArgs {
     /// Write each unstable mode shape as a VTK file (ParaView) into this directory.
     #[arg(long)]
     vtk: Option<PathBuf>,
+    /// Also write the report as one self-contained HTML page (works offline): the verdict,
+    /// the inputs, the profiles with the contacts, ξ against f of every mode (hover for the
+    /// shares), the least-damped unstable mode in 3-D (WebGL) and the coupling diagnostic.
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
     /// Print the report as JSON on stdout instead of the table.
     #[arg(long)]
     json: bool,
@@ -159,6 +164,9 @@ pub fn progress_on_stderr(started: std::time::Instant) -> impl FnMut(crate::eige
 
 /// Runs the command.
 pub fn run(args: &StabilityArgs) -> CliResult {
+    if let Some(path) = &args.html {
+        super::run::check_parent("--html", path)?;
+    }
     let mut config = load_config(
         args.config.as_deref(),
         args.mu,
@@ -246,6 +254,10 @@ pub fn run(args: &StabilityArgs) -> CliResult {
                 &mode_shape_vtk(&prepared.model().model, prepared.system(), shape, &title),
             )?;
         }
+    }
+    if let Some(path) = &args.html {
+        let page = crate::report::stability_page(&prepared, &report).map_err(CliError)?;
+        write_file(path, &page)?;
     }
     if started.elapsed().as_secs_f64() > 1.0 {
         eprintln!();

@@ -48,18 +48,40 @@ pub fn damping_panels_svg(
     f_min_hz: f64,
     f_max_hz: f64,
 ) -> String {
+    damping_panels_svg_sized(
+        panels,
+        columns,
+        f_min_hz,
+        f_max_hz,
+        (PANEL_WIDTH_PX, PANEL_HEIGHT_PX),
+    )
+}
+
+/// [`damping_panels_svg`] with panels of `panel_px` (width, height) pixels.
+pub fn damping_panels_svg_sized(
+    panels: &[Panel],
+    columns: usize,
+    f_min_hz: f64,
+    f_max_hz: f64,
+    panel_px: (u32, u32),
+) -> String {
     let columns = columns.max(1);
     let rows = panels.len().div_ceil(columns).max(1);
-    let size = (
-        PANEL_WIDTH_PX * columns as u32,
-        PANEL_HEIGHT_PX * rows as u32,
-    );
+    let size = (panel_px.0 * columns as u32, panel_px.1 * rows as u32);
     let mut svg = String::new();
     let drawn = draw_panels(&mut svg, size, panels, (rows, columns), f_min_hz, f_max_hz);
     match drawn {
         Ok(()) => svg,
         Err(e) => error_svg(size, &format!("damping plot failed: {e}")),
     }
+}
+
+/// Whether a mode (f, ξ) is drawn in the window [`f_min_hz`, `f_max_hz`]: f and ξ finite, f
+/// inside (the order of the drawn modes is the order of the `<circle>` elements).
+pub fn drawn(frequency_hz: f64, damping_ratio: f64, f_min_hz: f64, f_max_hz: f64) -> bool {
+    frequency_hz.is_finite()
+        && damping_ratio.is_finite()
+        && (f_min_hz..=f_max_hz).contains(&frequency_hz)
 }
 
 /// An SVG of `size` that carries `message` as its only text.
@@ -115,9 +137,7 @@ fn draw_panels(
             4,
             BLACK.mix(0.5).stroke_width(1),
         ))?;
-        let inside = panel.modes.iter().filter(|&&(f, xi, _)| {
-            f.is_finite() && xi.is_finite() && (f_lo..=f_hi).contains(&f)
-        });
+        let inside = panel.modes.iter().filter(|&&(f, xi, _)| drawn(f, xi, f_lo, f_hi));
         chart.draw_series(inside.map(|&(f, xi, unstable)| {
             let (colour, radius) = if unstable {
                 (UNSTABLE, 4)

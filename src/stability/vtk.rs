@@ -8,6 +8,19 @@ use faer::c64;
 
 use crate::fe::{Model, SystemMatrices};
 
+/// The translations [u_x, u_y, u_z] of every node of `model` in `shape` (complex, over the
+/// equations of `system`); rotations are dropped, constrained components are zero.
+pub fn nodal_displacements(model: &Model, system: &SystemMatrices, shape: &[c64]) -> Vec<[c64; 3]> {
+    let mut displacement = vec![[c64::new(0.0, 0.0); 3]; model.node_count()];
+    for (equation, &dof) in system.dofs.dof_of_equation().iter().enumerate() {
+        let (node, component) = system.dofs.node_and_component(dof);
+        if component < 3 {
+            displacement[node][component] = shape[equation];
+        }
+    }
+    displacement
+}
+
 /// The VTK text of `shape` (complex, over the equations of `system`) on `model`'s mesh.
 pub fn mode_shape_vtk(
     model: &Model,
@@ -16,13 +29,7 @@ pub fn mode_shape_vtk(
     title: &str,
 ) -> String {
     let nodes = model.node_count();
-    let mut displacement = vec![[c64::new(0.0, 0.0); 3]; nodes];
-    for (equation, &dof) in system.dofs.dof_of_equation().iter().enumerate() {
-        let (node, component) = system.dofs.node_and_component(dof);
-        if component < 3 {
-            displacement[node][component] = shape[equation];
-        }
-    }
+    let displacement = nodal_displacements(model, system, shape);
     let mut out = String::new();
     let _ = writeln!(
         out,
