@@ -67,7 +67,9 @@ fn curve(profile: &Profile, place: impl Fn(f64, f64) -> (f64, f64)) -> Vec<(f64,
             let (x, z) = place(s, profile.eval(s).0);
             (x * 1e3, -z * 1e3)
         })
-        .filter(|(x, h)| x.is_finite() && h.is_finite() && (S_RANGE_MM.0..=S_RANGE_MM.1).contains(x))
+        .filter(|(x, h)| {
+            x.is_finite() && h.is_finite() && (S_RANGE_MM.0..=S_RANGE_MM.1).contains(x)
+        })
         .collect()
 }
 
@@ -92,7 +94,9 @@ fn draw(
             continue;
         };
         let s_w = first.wheel_m;
-        let z_w = wheel.eval(s_w.clamp(wheel.s_range().0, wheel.s_range().1)).0;
+        let z_w = wheel
+            .eval(s_w.clamp(wheel.s_range().0, wheel.s_range().1))
+            .0;
         let s_rc = crown.0 + first.rail_m;
         let z_rc = rail.eval(s_rc.clamp(rail.s_range().0, rail.s_range().1)).0;
         // Equal scales: the plot area is about 360 × 250 px for 125 mm across.
@@ -121,15 +125,21 @@ fn draw(
         chart
             .draw_series(LineSeries::new(wheel_points, wheel_colour.stroke_width(2)))?
             .label(format!("wheel {}", wheel.name()))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], wheel_colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], wheel_colour.stroke_width(2))
+            });
         let rail_points = curve(rail, |s, z| (s - s_rc + s_w, z - z_rc + z_w));
         chart
             .draw_series(LineSeries::new(rail_points, rail_colour.stroke_width(2)))?
             .label(format!("rail {}", rail.name()))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], rail_colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], rail_colour.stroke_width(2))
+            });
         chart
             .draw_series(marks.iter().map(|m| {
-                let z = wheel.eval(m.wheel_m.clamp(wheel.s_range().0, wheel.s_range().1)).0;
+                let z = wheel
+                    .eval(m.wheel_m.clamp(wheel.s_range().0, wheel.s_range().1))
+                    .0;
                 Cross::new((m.wheel_m * 1e3, -z * 1e3), 6, mark_colour.stroke_width(2))
             }))?
             .label("contact point")

@@ -74,9 +74,15 @@ fn colour(row: &RouteRowView, largest: (f64, f64)) -> String {
     if row.failed() {
         "rgba(128,128,128,0.2)".to_string()
     } else if row.unstable() {
-        format!("rgba(204,0,0,{:.2})", 0.15 + 0.6 * margin / largest.0.max(1e-12))
+        format!(
+            "rgba(204,0,0,{:.2})",
+            0.15 + 0.6 * margin / largest.0.max(1e-12)
+        )
     } else {
-        format!("rgba(0,150,60,{:.2})", 0.1 + 0.5 * margin / largest.1.max(1e-12))
+        format!(
+            "rgba(0,150,60,{:.2})",
+            0.1 + 0.5 * margin / largest.1.max(1e-12)
+        )
     }
 }
 
@@ -89,14 +95,17 @@ struct RouteData<'a> {
 /// The route page of `rows` under `title` (the line's name or file).
 pub fn page(rows: &[RouteRowView], title: &str) -> Result<String, String> {
     let ranked = ranked(rows);
-    let largest = rows.iter().filter(|r| !r.failed()).fold((0.0f64, 0.0f64), |acc, r| {
-        let m = r.margin.unwrap_or(0.0).abs();
-        if r.unstable() {
-            (acc.0.max(m), acc.1)
-        } else {
-            (acc.0, acc.1.max(m))
-        }
-    });
+    let largest = rows
+        .iter()
+        .filter(|r| !r.failed())
+        .fold((0.0f64, 0.0f64), |acc, r| {
+            let m = r.margin.unwrap_or(0.0).abs();
+            if r.unstable() {
+                (acc.0.max(m), acc.1)
+            } else {
+                (acc.0, acc.1.max(m))
+            }
+        });
     let table_rows: Vec<Vec<String>> = ranked
         .iter()
         .enumerate()
@@ -110,7 +119,10 @@ pub fn page(rows: &[RouteRowView], title: &str) -> Result<String, String> {
                 if r.failed() {
                     "–".into()
                 } else if r.unstable() {
-                    format!("unstable: {} rail", escape(r.prone_rail.as_deref().unwrap_or("?")))
+                    format!(
+                        "unstable: {} rail",
+                        escape(r.prone_rail.as_deref().unwrap_or("?"))
+                    )
                 } else {
                     "stable".into()
                 },
@@ -195,7 +207,10 @@ fn damping_svg(rows: &[&RouteRowView]) -> String {
     }
 }
 
-fn draw_damping(svg: &mut String, rows: &[&RouteRowView]) -> Result<(), Box<dyn std::error::Error>> {
+fn draw_damping(
+    svg: &mut String,
+    rows: &[&RouteRowView],
+) -> Result<(), Box<dyn std::error::Error>> {
     let values: Vec<(usize, f64, bool)> = rows
         .iter()
         .enumerate()
@@ -257,7 +272,10 @@ fn wavelength_svg(rows: &[&RouteRowView]) -> String {
 }
 
 /// λ(v) = v/f (mm, v in km/h / 3.6) from 0.5 to 1.5 times the largest speed.
-fn draw_wavelength(svg: &mut String, rows: &[&RouteRowView]) -> Result<(), Box<dyn std::error::Error>> {
+fn draw_wavelength(
+    svg: &mut String,
+    rows: &[&RouteRowView],
+) -> Result<(), Box<dyn std::error::Error>> {
     let curves: Vec<(&str, f64, f64, bool)> = rows
         .iter()
         .filter(|r| !r.failed())
@@ -269,7 +287,11 @@ fn draw_wavelength(svg: &mut String, rows: &[&RouteRowView]) -> Result<(), Box<d
     let v_max = 1.5 * curves.iter().map(|c| c.2).fold(10.0, f64::max);
     let v_min = 0.0;
     let lambda_mm = |v_kmh: f64, f: f64| v_kmh / 3.6 / f * 1e3;
-    let l_max = 1.1 * curves.iter().map(|c| lambda_mm(v_max, c.1)).fold(1.0, f64::max);
+    let l_max = 1.1
+        * curves
+            .iter()
+            .map(|c| lambda_mm(v_max, c.1))
+            .fold(1.0, f64::max);
     let root = SVGBackend::with_string(svg, ROUTE_PLOT_PX).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -298,7 +320,10 @@ fn draw_wavelength(svg: &mut String, rows: &[&RouteRowView]) -> Result<(), Box<d
                 [(v_min, lambda_mm(v_min, f)), (v_max, lambda_mm(v_max, f))],
                 style,
             ))?
-            .label(format!("{name} ({f:.0} Hz{})", if unstable { ", unstable" } else { "" }))
+            .label(format!(
+                "{name} ({f:.0} Hz{})",
+                if unstable { ", unstable" } else { "" }
+            ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
         chart.draw_series(std::iter::once(Circle::new(
             (v, lambda_mm(v, f)),

@@ -128,7 +128,10 @@ pub(super) fn settings(config: &StabilityConfig, solve: Option<&SolveSummary>) -
         vec!["friction coefficient μ".into(), num(config.mu, 3)],
         vec![
             "wheel / rail profile".into(),
-            escape(&format!("{} / {}", config.wheel_profile, config.rail_profile)),
+            escape(&format!(
+                "{} / {}",
+                config.wheel_profile, config.rail_profile
+            )),
         ],
         vec![
             "track length (m)".into(),
@@ -138,8 +141,14 @@ pub(super) fn settings(config: &StabilityConfig, solve: Option<&SolveSummary>) -
             "reporting band (Hz)".into(),
             format!("{}–{}", num(s.f_min_hz, 0), num(s.f_max_hz, 0)),
         ],
-        vec!["real modes extracted to (Hz)".into(), num(s.f_extract_hz, 0)],
-        vec!["unstable when ξ below".into(), format!("{:e}", s.unstable_below)],
+        vec![
+            "real modes extracted to (Hz)".into(),
+            num(s.f_extract_hz, 0),
+        ],
+        vec![
+            "unstable when ξ below".into(),
+            format!("{:e}", s.unstable_below),
+        ],
     ];
     if let Some(solve) = solve {
         rows.extend([
@@ -156,7 +165,10 @@ pub(super) fn settings(config: &StabilityConfig, solve: Option<&SolveSummary>) -
             ],
             vec![
                 "worst real / complex residual".into(),
-                format!("{:.1e} / {:.1e}", solve.worst_residual, solve.complex_residual),
+                format!(
+                    "{:.1e} / {:.1e}",
+                    solve.worst_residual, solve.complex_residual
+                ),
             ],
             vec!["complex solver".into(), escape(&solve.complex_solver)],
         ]);

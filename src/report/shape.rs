@@ -16,8 +16,8 @@ use faer::c64;
 use serde::Serialize;
 
 use crate::fe::SystemMatrices;
-use crate::stability::vtk::nodal_displacements;
 use crate::stability::model::StabilityModel;
+use crate::stability::vtk::nodal_displacements;
 
 /// Half-length (m) of the track kept either side of the wheelset.
 pub const WINDOW_M: f64 = 1.2;
@@ -129,7 +129,8 @@ pub fn mode_shape_3d(
     let mut take = |node: usize, out: &mut ModeShape3d| -> u32 {
         *index.entry(node).or_insert_with(|| {
             for k in 0..3 {
-                out.positions_m.push((positions[node][k] - centre[k]) as f32);
+                out.positions_m
+                    .push((positions[node][k] - centre[k]) as f32);
                 let z = displacement[node][k] * rotate;
                 out.real.push(z.re as f32);
                 out.imaginary.push(z.im as f32);

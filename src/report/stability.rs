@@ -30,7 +30,10 @@ struct PageData {
 }
 
 /// The least-damped unstable mode's shape in 3-D, if the report has an unstable mode.
-fn least_damped_shape(prepared: &PreparedAnalysis, report: &StabilityReport) -> Option<ModeShape3d> {
+fn least_damped_shape(
+    prepared: &PreparedAnalysis,
+    report: &StabilityReport,
+) -> Option<ModeShape3d> {
     let (index, shape) = report.unstable_shapes.iter().min_by(|a, b| {
         report.modes[a.0]
             .damping_ratio
@@ -75,7 +78,7 @@ fn analysis_sections(
         "profiles",
         "Wheel and rail profiles at the contacts",
         &format!(
-            "<div class=\"plot\">{profiles}</div>\n<p class=\"note\">Each wheel in its own side frame (s toward the field side); the rail is placed so that its contact point meets the wheel's, as the stability model linearises it.</p>\n"
+            "<div class=\"plot\" id=\"profiles-plot\">{profiles}</div>\n<p class=\"note\">Each wheel in its own side frame (s toward the field side); the rail is placed so that its contact point meets the wheel's, as the stability model linearises it.</p>\n"
         ),
     ));
     body.push_str(&section(

@@ -137,20 +137,21 @@ fn draw_panels(
             4,
             BLACK.mix(0.5).stroke_width(1),
         ))?;
-        let inside = panel.modes.iter().filter(|&&(f, xi, _)| drawn(f, xi, f_lo, f_hi));
+        let inside = panel
+            .modes
+            .iter()
+            .filter(|&&(f, xi, _)| drawn(f, xi, f_lo, f_hi));
         chart.draw_series(inside.map(|&(f, xi, unstable)| {
-            let (colour, radius) = if unstable {
-                (UNSTABLE, 4)
-            } else {
-                (STABLE, 2)
-            };
+            let (colour, radius) = if unstable { (UNSTABLE, 4) } else { (STABLE, 2) };
             Circle::new((f, xi.clamp(-limit, limit)), radius, colour.filled())
         }))?;
         for (label, colour) in [("stable", STABLE), ("unstable (ξ < 0)", UNSTABLE)] {
             chart
                 .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
                 .label(label)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 8, y + 4)], colour.filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 4), (x + 8, y + 4)], colour.filled())
+                });
         }
         chart
             .configure_series_labels()
