@@ -5,6 +5,7 @@ pub mod curve;
 pub mod fmu;
 pub mod geometry;
 pub mod run;
+mod run_output;
 pub mod stability;
 pub mod sweep;
 
