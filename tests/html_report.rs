@@ -81,7 +81,12 @@ fn browse(page: &Path, hash: &str, args: &[String]) -> (String, String) {
 
 /// The DOM after the page's scripts ran; asserts that they ran cleanly.
 fn clean_dom(page: &Path, want_webgl: bool) -> String {
-    let (dom, stderr) = browse(page, "", &["--dump-dom".to_string()]);
+    clean_dom_at(page, "", want_webgl)
+}
+
+/// [`clean_dom`] of `page#hash`.
+fn clean_dom_at(page: &Path, hash: &str, want_webgl: bool) -> String {
+    let (dom, stderr) = browse(page, hash, &["--dump-dom".to_string()]);
     let root = dom.lines().find(|l| l.starts_with("<html")).unwrap_or("");
     assert!(
         root.contains("data-ready=\"1\""),
@@ -124,6 +129,7 @@ fn screenshot(page: &Path, id: &str, size: (u32, u32)) -> (Vec<u8>, u32, u32) {
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
+    let _ = std::fs::remove_file(&png);
     let channels = info.color_type.samples();
     let rgba = buf[..info.buffer_size()]
         .chunks(channels)
@@ -227,6 +233,18 @@ fn the_stability_page_runs_cleanly_with_its_numbers_its_plots_and_the_3d_mode() 
         dom.contains(&format!("data-dots=\"{modes}\"")),
         "{modes} dots"
     );
+    // Hovering the least-damped mode's dot shows its f and ξ.
+    let hovered = clean_dom_at(&page, "#hover-test", true);
+    let f = format!(
+        "f = {:.2} Hz",
+        report["frequency_at_min_hz"].as_f64().unwrap()
+    );
+    let root = hovered.lines().find(|l| l.starts_with("<html")).unwrap();
+    assert!(
+        root.contains(&format!("data-hover=\"{f}; ξ = ")),
+        "hover: {root}"
+    );
+    assert!(root.contains("low rail: "), "hover shares: {root}");
     // The pictures are not blank.
     let viewer = ink(&screenshot(&page, "viewer", (1000, 600)), (900, 520));
     assert!(
@@ -237,6 +255,7 @@ fn the_stability_page_runs_cleanly_with_its_numbers_its_plots_and_the_3d_mode() 
     assert!(scatter.0 > 0.01 && scatter.1, "ξ–f plot: {scatter:?}");
     let profiles = ink(&screenshot(&page, "profiles-plot", (1000, 450)), (900, 340));
     assert!(profiles.0 > 0.01, "profile plot: {profiles:?}");
+    let _ = std::fs::remove_file(&page);
 }
 
 #[test]
@@ -284,6 +303,8 @@ fn the_run_page_has_the_curving_table_and_out_writes_the_same_page() {
     );
     let viewer = ink(&screenshot(&page, "viewer", (1000, 600)), (900, 520));
     assert!(viewer.0 > 0.03, "3-D canvas nearly blank: {viewer:?}");
+    let _ = std::fs::remove_file(&page);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn row(name: &str, radius_m: f64, xi: Option<f64>, rail: Option<&str>) -> RouteRowView {
@@ -338,6 +359,7 @@ fn the_route_page_ranks_hand_made_curves_and_draws_its_plots() {
         (900, 360),
     );
     assert!(wavelength.0 > 0.01, "wavelength plot: {wavelength:?}");
+    let _ = std::fs::remove_file(&page);
 }
 
 #[test]

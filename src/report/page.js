@@ -75,11 +75,25 @@ var corrugationPage = (function () {
     window.scrollTo(0, 0);
   }
 
+  // '#hover-test': hovers the least-damped mode's dot and copies the tooltip into
+  // <html data-hover> (the browser test reads it with --dump-dom).
+  function hoverTest(points) {
+    if (!/hover-test/.test(window.location.hash) || !points.length) { return; }
+    var least = 0;
+    points.forEach(function (p, i) { if (p.damping_ratio < points[least].damping_ratio) { least = i; } });
+    var circle = document.querySelector('#scatter circle[data-mode="' + least + '"]');
+    if (!circle) { count('hover test: no dot ' + least); return; }
+    circle.dispatchEvent(new MouseEvent('mouseenter', { clientX: 10, clientY: 10 }));
+    var tip = document.getElementById('tooltip');
+    root.setAttribute('data-hover', tip.hidden ? '' : tip.textContent.replace(/\n/g, '; '));
+  }
+
   function start() {
     try {
       var d = data();
       root.setAttribute('data-kind', d.kind || '');
       root.setAttribute('data-dots', String(scatterHover(d.points || [])));
+      hoverTest(d.points || []);
       if (d.shape && window.corrugationViewer) {
         root.setAttribute('data-webgl', window.corrugationViewer.start(d.shape));
       } else {
