@@ -39,7 +39,7 @@ pub fn damping_limit(panels: &[Panel]) -> f64 {
 }
 
 /// Panels of ξ against f in a grid of `columns` (each [`PANEL_WIDTH_PX`] ×
-/// [`PANEL_HEIGHT_PX`]), f over [`f_min_hz`, `f_max_hz`], ξ clipped to ±[`damping_limit`].
+/// [`PANEL_HEIGHT_PX`]), f over [f_min_hz, f_max_hz], ξ clipped to ±[`damping_limit`].
 /// Modes outside the window or with a non-finite f or ξ are left out. A drawing failure (not
 /// expected for finite ranges) gives an SVG that says so in its text.
 pub fn damping_panels_svg(
@@ -76,7 +76,7 @@ pub fn damping_panels_svg_sized(
     }
 }
 
-/// Whether a mode (f, ξ) is drawn in the window [`f_min_hz`, `f_max_hz`]: f and ξ finite, f
+/// Whether a mode (f, ξ) is drawn in the window [f_min_hz, f_max_hz]: f and ξ finite, f
 /// inside (the order of the drawn modes is the order of the `<circle>` elements).
 pub fn drawn(frequency_hz: f64, damping_ratio: f64, f_min_hz: f64, f_max_hz: f64) -> bool {
     frequency_hz.is_finite()
