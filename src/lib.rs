@@ -10,6 +10,7 @@ pub mod fe;
 pub mod fmi;
 pub mod machine;
 pub mod mesh;
+pub mod report;
 pub mod run;
 pub mod stability;
 pub mod sweep;
