@@ -5,6 +5,7 @@
 //! complex modes by projection).
 
 pub mod cli;
+pub mod cosim;
 pub mod eigen;
 pub mod fe;
 pub mod fmi;

@@ -34,6 +34,9 @@ enum Command {
     /// Build the FMI 2.0 co-simulation FMU target/fmu/WheelsetTrackStability.fmu.
     #[command(long_about = cli::fmu::LONG_ABOUT)]
     Fmu(cli::fmu::FmuArgs),
+    /// Run an SSP system of FMI 2.0 co-simulation FMUs (e.g. target/fmu/CurveToStability.ssp).
+    #[command(long_about = cli::cosim::LONG_ABOUT)]
+    Cosim(cli::cosim::CosimArgs),
 }
 
 fn main() {
@@ -63,6 +66,7 @@ fn main() {
         Command::Run(args) => cli::run::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
         Command::Fmu(args) => cli::fmu::run(args),
+        Command::Cosim(args) => cli::cosim::run(args),
     };
     if let Err(error) = result {
         eprintln!("error: {error}");

@@ -1,6 +1,7 @@
 //! The `corrugation` command line: one module per command, each a thin wrapper over the
 //! library. Every command has `--help` and `--json`; bad input exits with status 2 and one line.
 
+pub mod cosim;
 pub mod curve;
 pub mod fmu;
 pub mod geometry;
