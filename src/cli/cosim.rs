@@ -41,6 +41,9 @@ step's start; `end` sets the value at the step's end, so that FMUs without dynam
 analyse the inputs they hold at the end of the step (VehicleCurving, WheelsetTrackStability)
 report in each row the outputs of that row's inputs.
 
+--set COMPONENT.VARIABLE=VALUE overrides or adds a parameter or input start value, e.g.
+  --set stability.configFile=/abs/path/small.toml --set curving.radius=500
+
 Not supported (each a one-line error): nested systems, signal dictionaries, components that are
 not FMUs, FMI 1.0 or model-exchange-only FMUs, connection transformations, parameter mappings,
 unit conversion, algebraic loops.
@@ -77,6 +80,9 @@ pub struct CosimArgs {
     /// Input time series (CSV: time, <component>.<connector>, ...).
     #[arg(long, value_name = "FILE.csv")]
     input: Option<PathBuf>,
+    /// Set a parameter or input start value, overriding the .ssv (repeatable).
+    #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+    set: Vec<String>,
     /// When a step samples the input series.
     #[arg(long, value_enum, default_value = "start")]
     sample_inputs: Sampling,
@@ -113,6 +119,16 @@ pub fn run(args: &CosimArgs) -> CliResult {
         .transpose()
         .map_err(fail)?;
     let mut system = CosimSystem::open(&args.ssp).map_err(fail)?;
+    for assignment in &args.set {
+        let (name, value) = assignment.split_once('=').ok_or_else(|| {
+            CliError(format!(
+                "--set {assignment}: expected COMPONENT.VARIABLE=VALUE"
+            ))
+        })?;
+        system
+            .set_parameter(name.trim(), value)
+            .map_err(|e| CliError(format!("--set {}", e.0)))?;
+    }
     let experiment = system
         .experiment(args.start, args.stop, args.step)
         .map_err(fail)?;

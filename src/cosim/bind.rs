@@ -243,6 +243,69 @@ impl CosimSystem {
         Ok(system)
     }
 
+    /// Sets (or overrides) the value of `component.variable` before initialisation, like a
+    /// system-level parameter binding that comes last; `text` is parsed as the variable's
+    /// type (Boolean as true/false/1/0). The variable must be a parameter or an input.
+    pub fn set_parameter(&mut self, name: &str, text: &str) -> Result<(), CosimError> {
+        let (i, variable_name) = self
+            .structure
+            .system
+            .components
+            .iter()
+            .enumerate()
+            .find_map(|(i, c)| {
+                name.strip_prefix(c.name.as_str())?
+                    .strip_prefix('.')
+                    .map(|v| (i, v.to_string()))
+            })
+            .ok_or_else(|| {
+                err(format!(
+                    "{name}: names no component (components: {})",
+                    self.component_names().join(", ")
+                ))
+            })?;
+        let md = self.fmus[i].model_description();
+        let variable = md.variable(&variable_name).ok_or_else(|| {
+            err(format!(
+                "{name}: {} has no variable \"{variable_name}\"",
+                md.model_name
+            ))
+        })?;
+        if !matches!(variable.causality, Causality::Parameter | Causality::Input) {
+            return Err(err(format!(
+                "{name}: the variable is {:?}, only parameters and inputs take values",
+                variable.causality
+            )));
+        }
+        let value =
+            super::series::parse_cell(text.trim(), variable.variable_type).ok_or_else(|| {
+                err(format!(
+                    "{name}: \"{text}\" is not a valid {}",
+                    variable.variable_type.name()
+                ))
+            })?;
+        let list = &mut self.parameters[i];
+        match list.iter_mut().find(|(n, _)| *n == variable_name) {
+            Some(entry) => entry.1 = value,
+            None => list.push((variable_name, value)),
+        }
+        Ok(())
+    }
+
+    /// The values set before initialisation, as (`component.variable`, value).
+    pub fn parameter_values(&self) -> Vec<(String, Value)> {
+        self.structure
+            .system
+            .components
+            .iter()
+            .zip(&self.parameters)
+            .flat_map(|(c, list)| {
+                list.iter()
+                    .map(move |(n, v)| (format!("{}.{n}", c.name), v.clone()))
+            })
+            .collect()
+    }
+
     /// The component names in document order.
     pub fn component_names(&self) -> Vec<String> {
         self.structure

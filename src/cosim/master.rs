@@ -1,7 +1,8 @@
 //! The fixed-step co-simulation master over a [`CosimSystem`].
 //!
 //! Communication points t_k = t_start + k·h (k = 0 … n, n = ⌈(t_stop − t_start)/h⌉ with a
-//! relative slack of 1e−9; the last step ends exactly at t_stop and may be shorter). Every
+//! relative slack of 1e−9; the last step ends exactly at t_stop and may be shorter; every
+//! other step is `fmi2DoStep(t_k, h)` with h exactly as given). Every
 //! FMU is instantiated (its component name as instance name, fmi2Warning accepted and
 //! collected), `fmi2SetupExperiment(t_start, t_stop)`, given its parameter values (.ssv), then,
 //! one component at a time in dependency order: `fmi2EnterInitializationMode`, its inputs set
@@ -331,8 +332,14 @@ impl CosimSystem {
                         .map_err(|e| at("fmi2ExitInitializationMode", e))?;
                 } else {
                     let previous = times[k - 1];
+                    // Full steps are h exactly; the last one ends at t_stop.
+                    let h = if k + 1 == times.len() {
+                        t - previous
+                    } else {
+                        experiment.step_s
+                    };
                     instance
-                        .do_step(previous, t - previous)
+                        .do_step(previous, h)
                         .map_err(|e| at("fmi2DoStep", e))?;
                 }
                 for (j, c) in self.connectors[i].iter().enumerate() {

@@ -173,7 +173,8 @@ impl InputSignal {
     }
 }
 
-fn parse_cell(cell: &str, variable_type: VariableType) -> Option<Value> {
+/// Parses one cell as a value of `variable_type` (Real finite; Boolean 1/0/true/false).
+pub fn parse_cell(cell: &str, variable_type: VariableType) -> Option<Value> {
     match variable_type {
         VariableType::Real => cell
             .parse::<f64>()
