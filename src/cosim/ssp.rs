@@ -59,21 +59,23 @@ pub struct SspReport {
     pub bytes: u64,
 }
 
+/// The file name `corrugation fmu` writes the system under, beside the FMUs.
+pub const SSP_FILE_NAME: &str = "CurveToStability.ssp";
+
 /// The component names of `CurveToStability.ssp`.
 pub const CURVING_COMPONENT: &str = "curving";
 /// See [`CURVING_COMPONENT`].
 pub const STABILITY_COMPONENT: &str = "stability";
 
 /// The paper's curve as start values of the curving FMU's inputs: R = 300 m, cant 0.1 m,
-/// v = 70 km/h = 70/3.6 m/s (docs/paper-comparison.md).
+/// v = 70 km/h = 70/3.6 m/s (docs/paper-comparison.md); the same speed for the stability
+/// FMU's `speed` input, which no connection drives (`speed` is an input of both FMUs).
 pub fn paper_curve_start_values() -> Vec<(String, Value)> {
     vec![
         (format!("{CURVING_COMPONENT}.radius"), Value::Real(300.0)),
         (format!("{CURVING_COMPONENT}.cant"), Value::Real(0.1)),
-        (
-            format!("{CURVING_COMPONENT}.speed"),
-            Value::Real(70.0 / 3.6),
-        ),
+        (format!("{CURVING_COMPONENT}.speed"), Value::Real(70.0 / 3.6)),
+        (format!("{STABILITY_COMPONENT}.speed"), Value::Real(70.0 / 3.6)),
     ]
 }
 
