@@ -293,7 +293,11 @@ pub fn run(args: &FmuArgs) -> CliResult {
     let ssp = out.with_file_name(crate::cosim::ssp::SSP_FILE_NAME);
     let system = crate::cosim::ssp::write_curve_to_stability(&curving_out, &out, &ssp)
         .map_err(|e| CliError(e.0))?;
-    eprintln!("wrote {} ({} connections)", ssp.display(), system.connections.len());
+    eprintln!(
+        "wrote {} ({} connections)",
+        ssp.display(),
+        system.connections.len()
+    );
     if args.json {
         #[derive(serde::Serialize)]
         struct Json<'a> {

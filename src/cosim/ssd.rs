@@ -461,9 +461,6 @@ fn parse_connection(node: Node, index: usize) -> Result<Connection, CosimError> 
             t.tag_name().name()
         )));
     }
-    if node.attribute("suppressUnitConversion") == Some("true") {
-        // Harmless: this master never converts units.
-    }
     let attr = |a: &str| required(node, a).map_err(|e| err(format!("{what}: {e}")));
     let element = |a: &str| {
         node.attribute(a)

@@ -74,8 +74,14 @@ pub fn paper_curve_start_values() -> Vec<(String, Value)> {
     vec![
         (format!("{CURVING_COMPONENT}.radius"), Value::Real(300.0)),
         (format!("{CURVING_COMPONENT}.cant"), Value::Real(0.1)),
-        (format!("{CURVING_COMPONENT}.speed"), Value::Real(70.0 / 3.6)),
-        (format!("{STABILITY_COMPONENT}.speed"), Value::Real(70.0 / 3.6)),
+        (
+            format!("{CURVING_COMPONENT}.speed"),
+            Value::Real(70.0 / 3.6),
+        ),
+        (
+            format!("{STABILITY_COMPONENT}.speed"),
+            Value::Real(70.0 / 3.6),
+        ),
     ]
 }
 
