@@ -6,6 +6,7 @@
 //! - [`bind`]: an opened system: the .ssp extracted, every component FMU opened, connectors
 //!   checked against the model descriptions, connections resolved and ordered, parameter
 //!   values resolved;
+//! - [`params`]: parameter values (bindings, `--set`);
 //! - [`master`]: the fixed-step master (initialisation and Gauss–Seidel steps in dependency
 //!   order, inputs from a time series, one row of every connector per communication point);
 //! - [`series`]: the input CSV (interpolation) and value formatting;
@@ -27,6 +28,7 @@
 
 pub mod bind;
 pub mod master;
+pub mod params;
 pub mod series;
 pub mod ssd;
 pub mod ssp;
