@@ -411,3 +411,49 @@ fn unsupported_or_wrong_systems_are_one_line_errors() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn system_connectors_feed_and_expose_component_connectors() {
+    let dir = TempDir::new("corrugation-cosim-system").unwrap();
+    let fmu = c_fmu(dir.path());
+    // The system's own input uIn drives lag1.u; lag2.x is exposed as the system output xOut.
+    let ssd = series_ssd()
+        .replace(
+            "  <ssd:System name=\"TwoLags\">\n",
+            "  <ssd:System name=\"TwoLags\">\n    <ssd:Connectors>\n      <ssd:Connector name=\"uIn\" kind=\"input\"/>\n      <ssd:Connector name=\"xOut\" kind=\"output\"><ssc:Real/></ssd:Connector>\n    </ssd:Connectors>\n",
+        )
+        .replace(
+            "    </ssd:Connections>",
+            "      <ssd:Connection startConnector=\"uIn\" endElement=\"lag1\" endConnector=\"u\"/>\n      <ssd:Connection startElement=\"lag2\" startConnector=\"x\" endConnector=\"xOut\"/>\n    </ssd:Connections>",
+        );
+    let ssp = write_ssp(dir.path(), "System.ssp", &ssd, LAG1_SSV, &fmu);
+    let mut system = CosimSystem::open(&ssp).unwrap();
+    let columns = system.columns();
+    assert_eq!(&columns[6..], ["uIn", "xOut"]);
+    let options = RunOptions {
+        experiment: system.experiment(None, None, Some(0.05)).unwrap(),
+        sampling: InputSampling::StepStart,
+        input: Some(InputTable::parse(&INPUT.replace("lag1.u", "uIn"), "in.csv").unwrap()),
+    };
+    let mut rows = Vec::new();
+    system
+        .run(
+            &options,
+            &mut |_, row| {
+                rows.push(row.to_vec());
+                Ok(())
+            },
+            &mut |_, _, _| {},
+        )
+        .unwrap();
+    // The same numbers as the system driven through lag1.u directly.
+    let plain = write_ssp(dir.path(), "Plain.ssp", &series_ssd(), LAG1_SSV, &fmu);
+    let (_, reference) = run_rows(&plain, InputSampling::StepStart, 0.05);
+    assert_eq!(rows.len(), reference.len());
+    for (row, (_, r)) in rows.iter().zip(&reference) {
+        assert_eq!(&row[..6], &r[..], "the component connectors");
+        assert_eq!(row[6], row[0], "uIn reaches lag1.u");
+        assert_eq!(row[7], row[4], "xOut is lag2.x");
+    }
+    assert!(real(&rows[20][7]) > 0.5, "lag2 follows the ramp");
+}
