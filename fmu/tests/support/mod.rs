@@ -11,7 +11,12 @@ use corrugation::fmi::package::CDYLIB_FILE_NAME;
 /// crate's integration tests.
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+#[allow(unused_imports)]
 pub use common::SMALL_CONFIG;
+
+pub mod capi;
+pub mod host_state;
+pub mod python;
 
 /// The workspace root (the parent of fmu/).
 pub fn workspace_root() -> PathBuf {
@@ -51,4 +56,19 @@ pub fn cdylib() -> PathBuf {
                  this crate's integration tests (crate-type cdylib)"
             )
         })
+}
+
+/// The cdylib named `file` that cargo built with this test (as [`cdylib`]: beside the test
+/// executable or one directory up) — for the curving FMU's tests, `CURVING_CDYLIB_FILE_NAME`.
+pub fn cdylib_named(file: &str) -> PathBuf {
+    let deps = deps_dir();
+    let candidates = [
+        deps.join(file),
+        deps.parent().map(|p| p.join(file)).unwrap_or_default(),
+    ];
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .unwrap_or_else(|| panic!("{file} is in none of {candidates:?}"))
 }
