@@ -339,6 +339,66 @@ fn curve_to_stability_agrees_with_corrugation_run_in_our_master_and_in_fmpy() {
         Some((_, Value::Real(r))) if *r == 300.0
     ));
 
+    // A curve entry as an input series, sampled at each step's end: straight (R 100 km),
+    // half-way (R 600 m, cant 50 mm), the curve; the last row is the curve's verdict.
+    let entry = "time,curving.radius,curving.cant\n0,100000,0\n1,600,0.05\n2,300,0.1\n";
+    let options = RunOptions {
+        experiment: system.experiment(Some(0.0), Some(2.0), Some(1.0)).unwrap(),
+        sampling: InputSampling::StepEnd,
+        input: Some(corrugation::cosim::InputTable::parse(entry, "entry.csv").unwrap()),
+    };
+    let radius = columns.iter().position(|c| c == "curving.radius").unwrap();
+    let mut entry_rows: Vec<(f64, Vec<f64>)> = Vec::new();
+    system
+        .run(
+            &options,
+            &mut |_, row| {
+                let values = index.iter().map(|&i| row[i].as_f64().unwrap()).collect();
+                entry_rows.push((row[radius].as_f64().unwrap(), values));
+                Ok(())
+            },
+            &mut |_, _, _| {},
+        )
+        .unwrap();
+    let radii: Vec<f64> = entry_rows.iter().map(|r| r.0).collect();
+    assert_eq!(radii, [100_000.0, 600.0, 300.0]);
+    // The curving is path-independent (1e-9); the stability FMU reached R 300 m by
+    // re-analysing the model it prepared at R 600 m (the contacts stayed on their mesh nodes),
+    // which agrees with a fresh analysis to the re-analysis tolerance of tests/reanalysis.rs
+    // (3e-6 on ξ; f to 1e-6 relative).
+    let end = &entry_rows[2].1;
+    for k in [0, 3, 4] {
+        assert!(
+            close(end[k], expected[k]),
+            "entry's end {}: {} vs run {}",
+            REPORTED[k],
+            end[k],
+            expected[k]
+        );
+    }
+    assert!(
+        (end[1] - expected[1]).abs() <= 3e-6,
+        "entry's end ξ {} vs run {}",
+        end[1],
+        expected[1]
+    );
+    assert!(
+        (end[2] - expected[2]).abs() <= 1e-6 * expected[2],
+        "entry's end f {} vs run {}",
+        end[2],
+        expected[2]
+    );
+    assert!(
+        entry_rows[0].1[3] < 10.0,
+        "on the straight the high contact is on the tread: {:?}",
+        entry_rows[0].1
+    );
+    assert!(
+        entry_rows[1].1[1] > expected[1],
+        "R 600 m is less unstable than R 300 m: {:?}",
+        entry_rows[1].1
+    );
+
     // fmpy's SSP reader (schema-validated) and FMI host.
     let python = fmpy_python();
     let script = dir.path().join("ssp_fmpy.py");
