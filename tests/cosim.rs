@@ -361,6 +361,19 @@ fn unsupported_or_wrong_systems_are_one_line_errors() {
         assert!(error.contains(expected), "{expected:?} not in {error:?}");
     }
 
+    // Not an SSP at all.
+    let not_zip = dir.path().join("notzip.ssp");
+    std::fs::write(&not_zip, "hello").unwrap();
+    let error = CosimSystem::open(&not_zip).unwrap_err().to_string();
+    assert!(error.contains("invalid SSP archive"), "{error}");
+    let no_ssd = dir.path().join("nossd.ssp");
+    write_zip(&no_ssd, &[("resources/x.ssv", LAG1_SSV.as_bytes())]).unwrap();
+    let error = CosimSystem::open(&no_ssd).unwrap_err().to_string();
+    assert!(
+        error.contains("no SystemStructure.ssd at the archive's root"),
+        "{error}"
+    );
+
     // Input tables that name nothing, or an input a connection drives.
     let ssp = write_ssp(dir.path(), "good.ssp", &good, LAG1_SSV, &fmu);
     for (table, expected) in [

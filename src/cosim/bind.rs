@@ -185,7 +185,12 @@ fn compatible(a: VariableType, b: VariableType) -> bool {
 impl CosimSystem {
     /// Opens the `.ssp` at `path` (see the module documentation for what is checked).
     pub fn open(path: &Path) -> Result<CosimSystem, CosimError> {
-        let dir = archive::extract(path).map_err(|e| err(e.to_string()))?;
+        let dir = archive::extract(path).map_err(|e| match e {
+            crate::fmi::FmiError::Archive { reason, .. } => {
+                err(format!("invalid SSP archive {}: {reason}", path.display()))
+            }
+            other => err(other.to_string()),
+        })?;
         let ssd_path = dir.path().join("SystemStructure.ssd");
         let text = std::fs::read_to_string(&ssd_path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
