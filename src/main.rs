@@ -1,7 +1,7 @@
 //! The `corrugation` command line.
 
 use clap::error::ErrorKind;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use corrugation::cli::{self, CliResult};
 
 /// Friction-induced wheelset–track vibration (short-pitch rail corrugation) on curves.
@@ -45,6 +45,22 @@ fn main() {
         Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
             e.exit()
         }
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand
+            ) && std::env::args().len() <= 1 =>
+        {
+            let commands: Vec<String> = Cli::command()
+                .get_subcommands()
+                .map(|c| c.get_name().to_string())
+                .collect();
+            eprintln!(
+                "a command is required: {} (see --help)",
+                commands.join(", ")
+            );
+            std::process::exit(2);
+        }
         Err(e) => {
             let text = e.to_string();
             let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
@@ -69,6 +85,7 @@ fn main() {
         Command::Cosim(args) => cli::cosim::run(args),
     };
     if let Err(error) = result {
+        cli::end_progress_line();
         eprintln!("error: {error}");
         std::process::exit(2);
     }

@@ -111,3 +111,18 @@ fn the_size_estimate_is_within_a_factor_two_of_the_built_model() {
         );
     }
 }
+
+/// Issue 22: a bare `corrugation` says that a command is required and lists them.
+#[test]
+fn a_bare_command_line_names_the_commands() {
+    let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .output()
+        .expect("run corrugation");
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("a command is required: "), "{stderr}");
+    for command in ["stability", "run", "sweep", "fmu", "cosim"] {
+        assert!(stderr.contains(command), "{stderr}");
+    }
+}

@@ -10,7 +10,27 @@ mod run_output;
 pub mod stability;
 pub mod sweep;
 
+use std::io::Write;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Whether stderr's last line is a progress line still open (written with `\r`, no newline).
+static PROGRESS_LINE_OPEN: AtomicBool = AtomicBool::new(false);
+
+/// Rewrites the open progress line on stderr with `text` (`\r`, no newline).
+pub fn progress_line(text: &str) {
+    eprint!("\r{text}");
+    let _ = std::io::stderr().flush();
+    PROGRESS_LINE_OPEN.store(true, Ordering::Relaxed);
+}
+
+/// Ends an open progress line, so that what follows (an error, a summary) starts a line of
+/// its own.
+pub fn end_progress_line() {
+    if PROGRESS_LINE_OPEN.swap(false, Ordering::Relaxed) {
+        eprintln!();
+    }
+}
 
 /// A command-line failure: printed as one line, exit status 2.
 #[derive(Debug)]

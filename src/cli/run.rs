@@ -277,9 +277,7 @@ pub fn report_and_library(
             let mut progress = progress_on_stderr(Instant::now());
             let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
             let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
-            if t.elapsed().as_secs_f64() > 1.0 {
-                eprintln!();
-            }
+            super::end_progress_line();
             let outcome = StabilityOutcome::from_report(report.clone());
             library_run = Some(LibraryRun { prepared, report });
             (Route::InProcess, outcome, None, false)
@@ -287,9 +285,7 @@ pub fn report_and_library(
         None => {
             let mut progress = progress_on_stderr(Instant::now());
             let outcome = analyse_in_process(&config, &op, &mut progress);
-            if t.elapsed().as_secs_f64() > 1.0 {
-                eprintln!();
-            }
+            super::end_progress_line();
             (Route::InProcess, outcome.map_err(CliError)?, None, false)
         }
         Some((path, packaged)) => {

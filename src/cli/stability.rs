@@ -1,6 +1,5 @@
 //! `corrugation stability`: the complex eigenvalue stability analysis of one operating point.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::stability::vtk::mode_shape_vtk;
@@ -153,11 +152,10 @@ pub fn progress_on_stderr(started: std::time::Instant) -> impl FnMut(crate::eige
     move |p: crate::eigen::Progress| {
         if started.elapsed().as_secs_f64() > 1.0 {
             if last_stage.is_some_and(|s| s != p.stage) {
-                eprintln!();
+                super::end_progress_line();
             }
             last_stage = Some(p.stage);
-            eprint!("\r{p}");
-            let _ = std::io::stderr().flush();
+            super::progress_line(&p.to_string());
         }
     }
 }
@@ -259,9 +257,7 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         let page = crate::report::stability_page(&prepared, &report).map_err(CliError)?;
         write_file(path, &page)?;
     }
-    if started.elapsed().as_secs_f64() > 1.0 {
-        eprintln!();
-    }
+    super::end_progress_line();
     if args.json {
         println!("{}", to_json(&report)?);
     } else {
