@@ -9,6 +9,7 @@ pub mod eigen;
 pub mod fe;
 pub mod fmi;
 pub mod mesh;
+pub mod route;
 pub mod run;
 pub mod stability;
 pub mod sweep;

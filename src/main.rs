@@ -31,6 +31,9 @@ enum Command {
     /// What-if sweep over curve, operating-point, track and solver parameters, to a resumable CSV.
     #[command(long_about = cli::sweep::LONG_ABOUT)]
     Sweep(cli::sweep::SweepArgs),
+    /// One verdict per curve of a line (CSV of curves), ranked by corrugation risk, resumable.
+    #[command(long_about = cli::route::LONG_ABOUT)]
+    Route(cli::route::RouteArgs),
     /// Build the FMI 2.0 co-simulation FMU target/fmu/WheelsetTrackStability.fmu.
     #[command(long_about = cli::fmu::LONG_ABOUT)]
     Fmu(cli::fmu::FmuArgs),
@@ -62,6 +65,7 @@ fn main() {
         Command::Stability(args) => cli::stability::run(args),
         Command::Run(args) => cli::run::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
+        Command::Route(args) => cli::route::run(args),
         Command::Fmu(args) => cli::fmu::run(args),
     };
     if let Err(error) = result {

@@ -4,6 +4,7 @@
 pub mod curve;
 pub mod fmu;
 pub mod geometry;
+pub mod route;
 pub mod run;
 pub mod stability;
 pub mod sweep;

@@ -473,7 +473,7 @@ fn opt(v: Option<f64>) -> String {
 /// two-point contact).
 pub fn curving_csv(c: &CurveReport) -> String {
     let mut out = String::from(
-        "wheelset,side,lateral_displacement_mm,angle_of_attack_mrad,flange_contact,contact_angle_deg,normal_force_n,creep_force_x_n,creep_force_y_n,saturation,traction_angle_deg,lateral_creep_sign,longitudinal_creep_sign,second_point_contact_angle_deg,second_point_normal_force_n,axle_box_vertical_n,axle_box_lateral_n\n",
+        "wheelset,side,lateral_displacement_mm,angle_of_attack_mrad,flange_contact,contact_angle_deg,normal_force_n,creep_force_x_n,creep_force_y_n,saturation,traction_angle_deg,lateral_creep_sign,longitudinal_creep_sign,second_point_contact_angle_deg,second_point_normal_force_n,axle_box_vertical_n,axle_box_lateral_n,y_over_q,nadal_limit,nadal_margin,wheel_flange_contact,wear_number_n,friction_work_rate_w\n",
     );
     for (i, w) in c.wheelsets.iter().enumerate() {
         for (side, contact, axle_box) in [
@@ -483,7 +483,7 @@ pub fn curving_csv(c: &CurveReport) -> String {
             let second = contact.points.get(1);
             let _ = writeln!(
                 out,
-                "{},{side},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{side},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 i + 1,
                 w.lateral_displacement_mm,
                 w.angle_of_attack_mrad,
@@ -499,7 +499,13 @@ pub fn curving_csv(c: &CurveReport) -> String {
                 opt(second.map(|p| p.contact_angle_deg)),
                 opt(second.map(|p| p.normal_force_n)),
                 axle_box.vertical_n,
-                axle_box.lateral_n
+                axle_box.lateral_n,
+                contact.y_over_q,
+                contact.nadal_limit,
+                contact.nadal_margin,
+                contact.flange_contact,
+                contact.wear_number_n,
+                contact.friction_work_rate_w
             );
         }
     }

@@ -22,21 +22,21 @@
 //!   in the same pool, so `jobs` threads in all).
 
 pub mod output;
+pub mod plan;
 pub mod spec;
 
 use std::collections::HashMap;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use corrugation_vehicle::report::CurveReport;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use rayon::prelude::*;
 
 use crate::stability::curving_point::curve_operating_point;
-use crate::stability::{
-    OperatingPoint, PreparedAnalysis, ShareScope, Shares, StabilityConfig, StabilityReport,
-};
+use crate::stability::{OperatingPoint, Shares, StabilityConfig, StabilityReport};
 use crate::wheelset::Side;
 
-pub use output::{run_to_csv, CsvSummary};
+pub use output::{run_to_csv, CsvStudy, CsvSummary};
+pub use plan::{Executed, ExecutionStats, Plan, PlannedPoint};
 pub use spec::{parse_spec, parse_specs, Param, ParamSpec, Role, PARAMETERS};
 
 /// Largest number of points of one sweep.
@@ -70,11 +70,94 @@ pub const OPERATING_POINT_COLUMNS: [&str; 12] = [
     "op_saturation_low",
 ];
 
-/// The leading wheelset's curving state, with `from_curve` only.
-pub const CURVING_COLUMNS: [&str; 2] = [
+/// The leading wheelset's curving state and safety and wear figures, with `from_curve` only
+/// (and in `route`): [`LeadingCurving`].
+pub const CURVING_COLUMNS: [&str; 12] = [
     "curve_lateral_displacement_mm",
     "curve_angle_of_attack_mrad",
+    "curve_y_over_q_high",
+    "curve_y_over_q_low",
+    "curve_nadal_margin_high",
+    "curve_nadal_margin_low",
+    "curve_flange_contact_high",
+    "curve_flange_contact_low",
+    "curve_wear_number_high_n",
+    "curve_wear_number_low_n",
+    "curve_friction_work_rate_high_w",
+    "curve_friction_work_rate_low_w",
 ];
+
+/// One wheel's curving safety and wear figures ([`corrugation_vehicle::safety`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WheelCurving {
+    /// Y/Q (Y toward the rail's field side, Q downward).
+    pub y_over_q: f64,
+    /// Nadal limit − Y/Q.
+    pub nadal_margin: f64,
+    /// Flange contact on this wheel.
+    pub flange_contact: bool,
+    /// Tγ (N).
+    pub wear_number_n: f64,
+    /// H = μN|ψ|v (W).
+    pub friction_work_rate_w: f64,
+}
+
+/// The leading wheelset's curving summary.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LeadingCurving {
+    /// Lateral displacement toward the high rail (mm).
+    pub lateral_displacement_mm: f64,
+    /// Angle of attack (mrad).
+    pub angle_of_attack_mrad: f64,
+    /// The high wheel.
+    pub high: WheelCurving,
+    /// The low wheel.
+    pub low: WheelCurving,
+}
+
+impl LeadingCurving {
+    /// The leading wheelset of a curving report (`None` without wheelsets).
+    pub fn of(report: &CurveReport) -> Option<LeadingCurving> {
+        let w = report.wheelsets.first()?;
+        let wheel = |c: &corrugation_vehicle::report::ContactReport| WheelCurving {
+            y_over_q: c.y_over_q,
+            nadal_margin: c.nadal_margin,
+            flange_contact: c.flange_contact,
+            wear_number_n: c.wear_number_n,
+            friction_work_rate_w: c.friction_work_rate_w,
+        };
+        Some(LeadingCurving {
+            lateral_displacement_mm: w.lateral_displacement_mm,
+            angle_of_attack_mrad: w.angle_of_attack_mrad,
+            high: wheel(&w.contacts.high),
+            low: wheel(&w.contacts.low),
+        })
+    }
+
+    /// The [`CURVING_COLUMNS`] fields (empty when `None`).
+    pub fn fields(curving: Option<&LeadingCurving>) -> Vec<String> {
+        match curving {
+            Some(c) => {
+                let (h, l) = (c.high, c.low);
+                vec![
+                    fmt_value(c.lateral_displacement_mm),
+                    fmt_value(c.angle_of_attack_mrad),
+                    fmt_value(h.y_over_q),
+                    fmt_value(l.y_over_q),
+                    fmt_value(h.nadal_margin),
+                    fmt_value(l.nadal_margin),
+                    h.flange_contact.to_string(),
+                    l.flange_contact.to_string(),
+                    fmt_value(h.wear_number_n),
+                    fmt_value(l.wear_number_n),
+                    fmt_value(h.friction_work_rate_w),
+                    fmt_value(l.friction_work_rate_w),
+                ]
+            }
+            None => vec![String::new(); CURVING_COLUMNS.len()],
+        }
+    }
+}
 
 /// The last column: empty, or why the point has no result.
 pub const ERROR_COLUMN: &str = "error";
@@ -148,8 +231,8 @@ pub struct PointOutcome {
     pub summary: Option<PointSummary>,
     /// The operating point as analysed (normal forces resolved), when it was resolved.
     pub op: Option<OperatingPoint>,
-    /// Leading wheelset's lateral displacement (mm) and angle of attack (mrad) from curving.
-    pub curving: Option<[f64; 2]>,
+    /// The leading wheelset's curving summary (with `from_curve`).
+    pub curving: Option<LeadingCurving>,
     /// Why the point has no result.
     pub error: Option<String>,
 }
@@ -209,10 +292,7 @@ impl PointOutcome {
             None => out.extend((0..OPERATING_POINT_COLUMNS.len()).map(|_| String::new())),
         }
         if from_curve {
-            match self.curving {
-                Some(c) => out.extend(c.map(fmt_value)),
-                None => out.extend([String::new(), String::new()]),
-            }
+            out.extend(LeadingCurving::fields(self.curving.as_ref()));
         }
         out.push(
             self.error
@@ -224,36 +304,12 @@ impl PointOutcome {
     }
 }
 
-/// One point, resolved: its operating point (or why it has none) and curving state.
-#[derive(Debug, Clone)]
-struct Resolved {
-    op: Result<OperatingPoint, String>,
-    curving: Option<[f64; 2]>,
-}
-
-/// Points that share one prepared model; the first sets the equilibrium normal forces.
-#[derive(Debug, Clone)]
-struct Group {
-    members: Vec<usize>,
-}
-
 /// A sweep with every point resolved and grouped by model.
 #[derive(Debug)]
-pub struct Plan<'a> {
+pub struct SweepPlan<'a> {
     sweep: &'a Sweep,
-    points: Vec<Resolved>,
-    groups: Vec<Group>,
-}
-
-/// What an execution did.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct ExecutionStats {
-    /// Points analysed (or failed) in this execution.
-    pub computed: usize,
-    /// Of these, points without a result.
-    pub failed: usize,
-    /// Models prepared.
-    pub model_builds: usize,
+    plan: Plan,
+    curving: Vec<Option<LeadingCurving>>,
 }
 
 impl Sweep {
@@ -464,7 +520,7 @@ impl Sweep {
 
     /// Resolves every point (curving in parallel in the current rayon pool) and groups the
     /// points by model.
-    pub fn plan(&self) -> Result<Plan<'_>, String> {
+    pub fn plan(&self) -> Result<SweepPlan<'_>, String> {
         self.validate()?;
         let n = self.len();
         let curving: HashMap<[u64; 4], CurvingResult> = if self.from_curve {
@@ -483,9 +539,10 @@ impl Sweep {
                     };
                     let mut vehicle = self.vehicle.clone();
                     vehicle.contact.mu = f64::from_bits(key[3]);
-                    let result = curve_operating_point(&vehicle, &curve).map(|(op, r)| {
-                        let w = &r.wheelsets[0];
-                        (op, [w.lateral_displacement_mm, w.angle_of_attack_mrad])
+                    let result = curve_operating_point(&vehicle, &curve).and_then(|(op, r)| {
+                        let leading =
+                            LeadingCurving::of(&r).ok_or("the curving report has no wheelsets")?;
+                        Ok((op, leading))
                     });
                     (key, result)
                 })
@@ -493,44 +550,32 @@ impl Sweep {
         } else {
             HashMap::new()
         };
-        let mut points = Vec::with_capacity(n);
-        let mut groups: Vec<Group> = Vec::new();
-        let mut by_key: HashMap<Vec<u64>, usize> = HashMap::new();
+        let mut plan = Plan::new(self.equilibrium_per_point);
+        let mut states = Vec::with_capacity(if self.from_curve { n } else { 0 });
         for index in 0..n {
             let values = self.point_values(index);
-            let resolved = if self.from_curve {
+            let (op, state) = if self.from_curve {
                 match &curving[&curve_key(self.curve_for(&values))] {
-                    Ok((op, state)) => Resolved {
-                        op: Ok(self.overridden(*op, &values)),
-                        curving: Some(*state),
-                    },
-                    Err(e) => Resolved {
-                        op: Err(e.clone()),
-                        curving: None,
-                    },
+                    Ok((op, state)) => (Ok(self.overridden(*op, &values)), Some(*state)),
+                    Err(e) => (Err(e.clone()), None),
                 }
             } else {
-                Resolved {
-                    op: Ok(self.overridden(self.base_op, &values)),
-                    curving: None,
-                }
+                (Ok(self.overridden(self.base_op, &values)), None)
             };
-            if let Ok(op) = &resolved.op {
-                let key = self.model_key(&values, op);
-                let g = *by_key.entry(key).or_insert_with(|| {
-                    groups.push(Group {
-                        members: Vec::new(),
-                    });
-                    groups.len() - 1
-                });
-                groups[g].members.push(index);
+            if self.from_curve {
+                states.push(state);
             }
-            points.push(resolved);
+            let key = match &op {
+                Ok(op) => self.model_key(&values, op),
+                Err(_) => Vec::new(),
+            };
+            let mu = self.config_for(&values).mu;
+            plan.push(PlannedPoint { op, mu }, key, || self.config_for(&values));
         }
-        Ok(Plan {
+        Ok(SweepPlan {
             sweep: self,
-            points,
-            groups,
+            plan,
+            curving: states,
         })
     }
 
@@ -562,21 +607,18 @@ impl Sweep {
     }
 }
 
-/// The leading wheelset's operating point and (lateral displacement, angle of attack) of one
-/// curve, or why the curving failed.
-type CurvingResult = Result<(OperatingPoint, [f64; 2]), String>;
+/// The leading wheelset's operating point and curving summary of one curve, or why the
+/// curving failed.
+type CurvingResult = Result<(OperatingPoint, LeadingCurving), String>;
 
 fn curve_key((curve, mu): (Curve, f64)) -> [u64; 4] {
     [curve.radius_m, curve.speed_mps, curve.cant_m, mu].map(f64::to_bits)
 }
 
-impl Plan<'_> {
+impl SweepPlan<'_> {
     /// Models to prepare for the points not `done`.
     pub fn builds_needed(&self, done: &[bool]) -> usize {
-        self.groups
-            .iter()
-            .filter(|g| g.members.iter().any(|&i| !done[i]))
-            .count()
+        self.plan.builds_needed(done)
     }
 
     /// Analyses every point not `done` in the current rayon pool; `on_row` hears each outcome
@@ -586,124 +628,18 @@ impl Plan<'_> {
         done: &[bool],
         on_row: &(dyn Fn(&PointOutcome, Option<&StabilityReport>) + Sync),
     ) -> ExecutionStats {
-        let sweep = self.sweep;
-        let stats = std::sync::Mutex::new(ExecutionStats::default());
-        let emit = |outcome: PointOutcome, report: Option<&StabilityReport>| {
-            {
-                let mut s = stats.lock().expect("stats");
-                s.computed += 1;
-                s.failed += usize::from(outcome.summary.is_none());
-            }
-            on_row(&outcome, report);
-        };
-        let failed = |index: usize, op: Option<OperatingPoint>, error: String| PointOutcome {
-            index,
-            values: sweep.point_values(index),
-            summary: None,
-            op,
-            curving: self.points[index].curving,
-            error: Some(error),
-        };
-        // Points without an operating point (curving failed).
-        for (index, p) in self.points.iter().enumerate() {
-            if let (Err(e), false) = (&p.op, done[index]) {
-                emit(failed(index, None, e.clone()), None);
-            }
-        }
-        // At most one model per thread at a time (memory): as many workers as threads, each
-        // taking the next group; a worker waiting inside a parallel kernel may run another
-        // worker's tasks, but never starts a further model.
-        let pending: Vec<(&Group, Vec<usize>)> = self
-            .groups
-            .iter()
-            .map(|g| (g, g.members.iter().copied().filter(|&i| !done[i]).collect()))
-            .filter(|(_, todo): &(&Group, Vec<usize>)| !todo.is_empty())
-            .collect();
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let workers = rayon::current_num_threads().min(pending.len());
-        let run_group = |group: &Group, todo: &[usize]| {
-            let first = group.members[0];
-            let first_op = *self.points[first]
-                .op
-                .as_ref()
-                .expect("grouped points resolve");
-            let config = sweep.config_for(&sweep.point_values(first));
-            stats.lock().expect("stats").model_builds += 1;
-            let prepared = catch_unwind(AssertUnwindSafe(|| {
-                PreparedAnalysis::new(&config, &first_op, &mut |_| {})
-            }))
-            .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
-            let prepared = match prepared {
-                Ok(p) => p,
-                Err(e) => {
-                    for &i in todo {
-                        let op = self.points[i].op.as_ref().ok().copied();
-                        emit(failed(i, op, e.clone()), None);
-                    }
-                    return;
-                }
-            };
-            todo.par_iter().with_max_len(1).for_each(|&i| {
-                let values = sweep.point_values(i);
-                let mut op = *self.points[i].op.as_ref().expect("grouped points resolve");
-                if !sweep.equilibrium_per_point {
-                    // Normal forces from the equilibrium are those of the group's first point.
-                    for (w, c) in [&mut op.high, &mut op.low]
-                        .into_iter()
-                        .zip(&prepared.model().contacts)
-                    {
-                        w.normal_force_n.get_or_insert(c.input.normal_force_n);
-                    }
-                }
-                let mu = sweep.config_for(&values).mu;
-                let result = catch_unwind(AssertUnwindSafe(|| {
-                    prepared.analyse_with(mu, &op, ShareScope::UnstableAndLeastDamped)
-                }))
-                .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
-                match result {
-                    Ok(report) => {
-                        let mut used = op;
-                        for (w, c) in [&mut used.high, &mut used.low]
-                            .into_iter()
-                            .zip(&report.contacts)
-                        {
-                            w.normal_force_n = Some(c.input.normal_force_n);
-                        }
-                        emit(
-                            PointOutcome {
-                                index: i,
-                                values,
-                                summary: Some(PointSummary::of(&report)),
-                                op: Some(used),
-                                curving: self.points[i].curving,
-                                error: None,
-                            },
-                            Some(&report),
-                        );
-                    }
-                    Err(e) => emit(failed(i, Some(op), e), None),
-                }
-            });
-        };
-        rayon::scope(|scope| {
-            for _ in 0..workers {
-                scope.spawn(|_| loop {
-                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((group, todo)) = pending.get(k) else {
-                        break;
-                    };
-                    run_group(group, todo);
-                });
-            }
-        });
-        stats.into_inner().expect("stats")
+        self.plan.execute(done, &|e, report| {
+            on_row(
+                &PointOutcome {
+                    index: e.index,
+                    values: self.sweep.point_values(e.index),
+                    summary: e.summary,
+                    op: e.op,
+                    curving: self.curving.get(e.index).copied().flatten(),
+                    error: e.error.clone(),
+                },
+                report,
+            )
+        })
     }
-}
-
-fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
-    panic
-        .downcast_ref::<String>()
-        .cloned()
-        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-        .unwrap_or_else(|| "panic".into())
 }

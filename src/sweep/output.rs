@@ -1,11 +1,14 @@
-//! The sweep's CSV: one row per point, written and flushed as points finish, resumable.
+//! The CSV of a study (`sweep`, `route`): one row per point, written and flushed as points
+//! finish, resumable. A study is anything that implements [`CsvStudy`]: its rows, their key
+//! columns, a fingerprint and an execution; [`run_to_csv`] does the rest for both commands.
 //!
-//! * Header: the input columns (parameter names with units) in the order given, then
+//! * Sweep header: the input columns (parameter names with units) in the order given, then
 //!   [`super::RESULT_COLUMNS`], [`super::OPERATING_POINT_COLUMNS`], with `from_curve`
-//!   [`super::CURVING_COLUMNS`], and `error`.
-//! * Resume: an existing file is read; its header must be this sweep's, and the fingerprint
-//!   next to it (`FILE.sweep.json`: parameters and values, configuration, vehicle) must match,
-//!   else the sweep stops with an error — rows of two sweeps are never mixed. Its complete rows
+//!   [`super::CURVING_COLUMNS`], and `error` (the route's: [`crate::route`]).
+//! * Resume: an existing file is read; its header must be this study's, and the fingerprint
+//!   next to it (`FILE.sweep.json` / `FILE.route.json`: parameters and values or the route's
+//!   rows, configuration, vehicle) must match, else the study stops with an error — rows of
+//!   two studies are never mixed. Its complete rows
 //!   are kept (a partial last line, from a kill in mid-write, is dropped), the missing points
 //!   are computed and appended, and at the end the file is rewritten in sweep order: an
 //!   interrupted and resumed sweep gives the same bytes as an uninterrupted one.
@@ -22,7 +25,88 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{fmt_value, PointOutcome, Sweep};
+use super::{fmt_value, ExecutionStats, PointOutcome, Sweep};
+
+/// A study whose rows [`run_to_csv`] writes: rows identified by their leading key columns,
+/// computed in any order, written in row order at the end.
+pub trait CsvStudy: Sync {
+    /// `sweep` or `route`: the progress lines' prefix and the fingerprint file's suffix.
+    fn kind(&self) -> &'static str;
+    /// What a row is, plural (`points`, `curves`), for the progress lines.
+    fn unit(&self) -> &'static str;
+    /// Number of rows.
+    fn rows(&self) -> usize;
+    /// The CSV header.
+    fn header(&self) -> Vec<String>;
+    /// How many leading columns identify a row.
+    fn key_columns(&self) -> usize;
+    /// The key fields of row `index` (as written in the CSV).
+    fn key_fields(&self, index: usize) -> Vec<String>;
+    /// Everything that defines the rows, as JSON: two runs with the same fingerprint write the
+    /// same rows.
+    fn fingerprint(&self) -> String;
+    /// Row `index` in words, for the summary.
+    fn describe_row(&self, index: usize) -> String;
+    /// Checks the study before anything is written.
+    fn validate(&self) -> Result<(), String>;
+    /// Resolves and analyses the rows not `done` in the current rayon pool: `planned` hears the
+    /// number of models to build before the first analysis, `on_row` each row's index and
+    /// full CSV fields as it finishes, from any thread.
+    fn execute(
+        &self,
+        done: &[bool],
+        planned: &mut dyn FnMut(usize),
+        on_row: &(dyn Fn(usize, Vec<String>) + Sync),
+    ) -> Result<ExecutionStats, String>;
+}
+
+impl CsvStudy for Sweep {
+    fn kind(&self) -> &'static str {
+        "sweep"
+    }
+    fn unit(&self) -> &'static str {
+        "points"
+    }
+    fn rows(&self) -> usize {
+        self.len()
+    }
+    fn header(&self) -> Vec<String> {
+        Sweep::header(self)
+    }
+    fn key_columns(&self) -> usize {
+        self.params.len()
+    }
+    fn key_fields(&self, index: usize) -> Vec<String> {
+        self.point_values(index)
+            .into_iter()
+            .map(fmt_value)
+            .collect()
+    }
+    fn fingerprint(&self) -> String {
+        Sweep::fingerprint(self)
+    }
+    fn describe_row(&self, index: usize) -> String {
+        self.describe(&self.point_values(index))
+    }
+    fn validate(&self) -> Result<(), String> {
+        Sweep::validate(self)
+    }
+    fn execute(
+        &self,
+        done: &[bool],
+        planned: &mut dyn FnMut(usize),
+        on_row: &(dyn Fn(usize, Vec<String>) + Sync),
+    ) -> Result<ExecutionStats, String> {
+        let plan = self.plan()?;
+        planned(plan.builds_needed(done));
+        let row = |outcome: &PointOutcome, _: Option<&crate::stability::StabilityReport>| {
+            let mut fields: Vec<String> = outcome.values.iter().copied().map(fmt_value).collect();
+            fields.extend(outcome.fields(self.from_curve));
+            on_row(outcome.index, fields);
+        };
+        Ok(plan.execute(done, &row))
+    }
+}
 
 /// What a CSV sweep did.
 #[derive(Debug, Clone, Serialize)]
@@ -53,6 +137,9 @@ pub struct CsvSummary {
     pub seconds: f64,
     /// The CSV columns.
     pub columns: Vec<String>,
+    /// Every row's fields, in row order (not in the JSON summary).
+    #[serde(skip)]
+    pub rows: Vec<Vec<String>>,
 }
 
 /// One CSV line (with its newline) of `fields`.
@@ -75,10 +162,11 @@ fn parse_line(line: &str) -> Option<Vec<String>> {
     Some(record.iter().map(str::to_string).collect())
 }
 
-/// The fingerprint file of `out`: `out` with `.sweep.json` appended.
-pub fn fingerprint_path(out: &Path) -> PathBuf {
+/// The fingerprint file of `out` for a study of `kind`: `out` with `.sweep.json` (or
+/// `.route.json`) appended.
+pub fn fingerprint_path(out: &Path, kind: &str) -> PathBuf {
     let mut name = out.as_os_str().to_os_string();
-    name.push(".sweep.json");
+    name.push(format!(".{kind}.json"));
     PathBuf::from(name)
 }
 
@@ -91,18 +179,19 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
 }
 
 /// Complete rows of an existing `out`, by point index.
-fn existing_rows(
-    sweep: &Sweep,
+fn existing_rows<S: CsvStudy>(
+    sweep: &S,
     out: &Path,
     header_line: &str,
     threads: &mut Option<usize>,
 ) -> Result<Vec<Option<String>>, String> {
-    let n = sweep.len();
+    let n = sweep.rows();
+    let kind = sweep.kind();
     let mut rows = vec![None; n];
     let text = match std::fs::read(out) {
         Ok(bytes) => String::from_utf8(bytes).map_err(|_| {
             format!(
-                "{} exists and is not a sweep CSV (not UTF-8): use another --out or delete it",
+                "{} exists and is not a {kind} CSV (not UTF-8): use another --out or delete it",
                 out.display()
             )
         })?,
@@ -124,13 +213,13 @@ fn existing_rows(
         _ => {
             let found = text.lines().next().unwrap_or("");
             return Err(format!(
-                "{} exists with another header ('{}…'): it holds a different sweep; use another --out or delete it",
+                "{} exists with another header ('{}…'): it holds a different {kind}; use another --out or delete it",
                 out.display(),
                 found.chars().take(60).collect::<String>()
             ));
         }
     }
-    let fingerprint = fingerprint_path(out);
+    let fingerprint = fingerprint_path(out, kind);
     let has_rows = complete.len() > header_line.len();
     if has_rows {
         if let Ok(saved) = std::fs::read_to_string(&fingerprint) {
@@ -145,22 +234,17 @@ fn existing_rows(
                 serde_json::from_str(&sweep.fingerprint()).expect("fingerprints are JSON");
             if saved != expected {
                 return Err(format!(
-                    "{} was written by a different sweep (parameter values, configuration or vehicle differ from {}): use another --out or delete both files",
+                    "{} was written by a different {kind} (rows, parameter values, configuration or vehicle differ from {}): use another --out or delete both files",
                     out.display(),
                     fingerprint.display()
                 ));
             }
         }
     }
-    let inputs = sweep.params.len();
+    let inputs = sweep.key_columns();
     let columns = sweep.header().len();
     let key = |fields: &[String]| fields[..inputs].join("\u{1f}");
-    let index_of: HashMap<String, usize> = (0..n)
-        .map(|i| {
-            let values: Vec<String> = sweep.point_values(i).into_iter().map(fmt_value).collect();
-            (key(&values), i)
-        })
-        .collect();
+    let index_of: HashMap<String, usize> = (0..n).map(|i| (key(&sweep.key_fields(i)), i)).collect();
     for line in lines {
         let Some(fields) = parse_line(line) else {
             continue;
@@ -176,7 +260,7 @@ fn existing_rows(
             }
             None => {
                 return Err(format!(
-                    "{} holds a row ({}) that is not a point of this sweep: use another --out or delete it",
+                    "{} holds a row ({}) that is not a point of this {kind}: use another --out or delete it",
                     out.display(),
                     fields[..inputs].join(",")
                 ))
@@ -204,10 +288,10 @@ struct Writer {
     last_report: Instant,
 }
 
-/// Runs `sweep` into the CSV `out` with `jobs` threads, resuming from what `out` holds;
-/// `progress` prints a progress line on stderr.
-pub fn run_to_csv(
-    sweep: &Sweep,
+/// Runs the study `sweep` into the CSV `out` with `jobs` threads, resuming from what `out`
+/// holds; `progress` prints a progress line on stderr.
+pub fn run_to_csv<S: CsvStudy>(
+    sweep: &S,
     out: &Path,
     jobs: usize,
     progress: bool,
@@ -223,14 +307,15 @@ pub fn run_to_csv(
     let rows = existing_rows(sweep, out, &header_line, &mut threads_before)?;
     let done: Vec<bool> = rows.iter().map(Option::is_some).collect();
     let resumed = done.iter().filter(|&&d| d).count();
-    let n = sweep.len();
+    let n = sweep.rows();
+    let (kind, unit) = (sweep.kind(), sweep.unit());
     // Start from a clean file: the header and the complete rows found.
     let mut text = header_line.clone();
     for row in rows.iter().flatten() {
         text.push_str(row);
     }
     write_atomically(out, &text)?;
-    let fingerprint = fingerprint_path(out);
+    let fingerprint = fingerprint_path(out, kind);
     let mut stamp: serde_json::Value =
         serde_json::from_str(&sweep.fingerprint()).expect("fingerprints are JSON");
     stamp["threads"] = jobs.into();
@@ -256,24 +341,22 @@ pub fn run_to_csv(
         error: None,
         last_report: Instant::now(),
     });
-    let stats = pool.install(|| -> Result<super::ExecutionStats, String> {
-        let plan = sweep.plan()?;
+    let stats = pool.install(|| -> Result<ExecutionStats, String> {
         if let (Some(before), true) = (threads_before, resumed > 0 && todo > 0) {
             if before != jobs && progress {
-                eprintln!("sweep: warning: resuming with {jobs} thread(s) a file started with {before}: the parallel linear algebra splits its sums by the thread count, so the new rows may differ from an uninterrupted run in the last digits (use --jobs {before} for identical bytes)");
+                eprintln!("{kind}: warning: resuming with {jobs} thread(s) a file started with {before}: the parallel linear algebra splits its sums by the thread count, so the new rows may differ from an uninterrupted run in the last digits (use --jobs {before} for identical bytes)");
             }
         }
-        if progress && todo > 0 {
-            eprintln!(
-                "sweep: {n} points ({resumed} already in {}), {} model(s) to build, {jobs} thread(s)",
-                out.display(),
-                plan.builds_needed(&done)
-            );
-        }
+        let mut planned = |builds: usize| {
+            if progress && todo > 0 {
+                eprintln!(
+                    "{kind}: {n} {unit} ({resumed} already in {}), {builds} model(s) to build, {jobs} thread(s)",
+                    out.display(),
+                );
+            }
+        };
         let computing = Instant::now();
-        let on_row = |outcome: &PointOutcome, _: Option<&crate::stability::StabilityReport>| {
-            let mut fields: Vec<String> = outcome.values.iter().copied().map(fmt_value).collect();
-            fields.extend(outcome.fields(sweep.from_curve));
+        let on_row = |index: usize, fields: Vec<String>| {
             let line = csv_line(&fields);
             let mut w = writer.lock().expect("sweep writer");
             if w.error.is_none() {
@@ -285,7 +368,7 @@ pub fn run_to_csv(
                     w.error = Some(format!("cannot write {}: {e}", out.display()));
                 }
             }
-            w.rows[outcome.index] = Some(line);
+            w.rows[index] = Some(line);
             w.computed += 1;
             let count = w.computed;
             if progress && (terminal || count == todo || w.last_report.elapsed().as_secs_f64() > 10.0)
@@ -293,8 +376,9 @@ pub fn run_to_csv(
                 w.last_report = Instant::now();
                 let per_point = computing.elapsed().as_secs_f64() / count as f64;
                 let line = format!(
-                    "sweep: {}/{n} points, {per_point:.2} s/point, ETA {}",
+                    "{kind}: {}/{n} {unit}, {per_point:.2} s/{}, ETA {}",
                     resumed + count,
+                    unit.trim_end_matches('s'),
                     duration(per_point * (todo - count) as f64)
                 );
                 if terminal {
@@ -308,7 +392,7 @@ pub fn run_to_csv(
                 let _ = std::io::stderr().flush();
             }
         };
-        Ok(plan.execute(&done, &on_row))
+        sweep.execute(&done, &mut planned, &on_row)
     })?;
     let w = writer.into_inner().expect("sweep writer");
     if let Some(e) = w.error {
@@ -322,10 +406,11 @@ pub fn run_to_csv(
         column(super::ERROR_COLUMN),
     );
     let (mut failed, mut unstable, mut least): (usize, usize, Option<(f64, usize)>) = (0, 0, None);
+    let mut all_fields = Vec::with_capacity(n);
     for (i, row) in w.rows.iter().enumerate() {
         let row = row
             .as_ref()
-            .ok_or_else(|| format!("internal error: point {i} of the sweep has no row"))?;
+            .ok_or_else(|| format!("internal error: point {i} of the {kind} has no row"))?;
         text.push_str(row);
         let fields = parse_line(row).unwrap_or_default();
         if fields.get(c_error).is_some_and(|e| !e.is_empty()) {
@@ -343,6 +428,7 @@ pub fn run_to_csv(
                 least = Some((xi, i));
             }
         }
+        all_fields.push(fields);
     }
     write_atomically(out, &text)?;
     Ok(CsvSummary {
@@ -355,9 +441,10 @@ pub fn run_to_csv(
         model_builds: stats.model_builds,
         unstable_points: unstable,
         least_damping_ratio: least.map(|l| l.0),
-        least_damping_at: least.map(|(_, i)| sweep.describe(&sweep.point_values(i))),
+        least_damping_at: least.map(|(_, i)| sweep.describe_row(i)),
         jobs,
         seconds: started.elapsed().as_secs_f64(),
         columns: header,
+        rows: all_fields,
     })
 }
