@@ -57,8 +57,10 @@ CSV columns: the parameters (names with units), n_unstable, min_damping_ratio,
 frequency_at_min_hz, wavelength_at_min_m, wheelset_share_at_min, high_rail_share_at_min,
 low_rail_share_at_min, sleepers_share_at_min, the operating point as analysed (op_…: δ, N,
 traction angles, signs, saturation of both wheels), with --from-curve the leading wheelset's
-curve_lateral_displacement_mm and curve_angle_of_attack_mrad, and error (empty, or why the
-point has no result, e.g. a curve the solver cannot run).
+curve_lateral_displacement_mm, curve_angle_of_attack_mrad and per wheel (_high, _low)
+curve_y_over_q, curve_nadal_margin, curve_flange_contact, curve_wear_number_…_n (Tγ) and
+curve_friction_work_rate_…_w (H = μN·ψ·v), and error (empty, or why the point has no result,
+e.g. a curve the solver cannot run).
 
 Rows are written as points finish. Rerunning the same command resumes: finished rows are
 kept, the rest computed, and the file is rewritten in sweep order, so an interrupted sweep
