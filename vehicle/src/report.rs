@@ -473,8 +473,7 @@ impl CurveReport {
                 ("high", &w.contacts.high, &w.axle_box.high),
                 ("low", &w.contacts.low, &w.axle_box.low),
             ] {
-                let _ = writeln!(
-                    s,
+                let line = format!(
                     "  {:<5} {:>8.2} {:>10.2} {:>10.2} {:>10.2} {:>6.3} {:>7.1} {:>5} {:>11.2} {:>11.2} {:>6.3} {:>6.3} {:>7.3} {:>8.1} {:>8.1} {}",
                     name,
                     c.contact_angle_deg,
@@ -493,6 +492,7 @@ impl CurveReport {
                     c.friction_work_rate_w,
                     if c.flange_contact { "yes" } else { "" }
                 );
+                let _ = writeln!(s, "{}", line.trim_end());
                 for p in c.points.iter().skip(1) {
                     let _ = writeln!(
                         s,
