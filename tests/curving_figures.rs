@@ -1,5 +1,8 @@
 //! Curving safety and wear figures (issue 21 item 1): Y/Q, the Nadal limit, Tγ and H against
-//! hand calculations, a published Nadal value and the paper's curve.
+//! hand calculations, a published Nadal value and the paper's curve, and their columns in
+//! `sweep --from-curve`.
+
+mod common;
 
 use corrugation_vehicle::creep::{CreepForce, Creepage};
 use corrugation_vehicle::geometry::{Side, SurfacePoint};
@@ -203,4 +206,53 @@ fn paper_curve_figures_follow_from_the_reported_points() {
     ] {
         assert!(!c[key].is_null(), "{key} missing");
     }
+}
+
+#[test]
+fn sweep_from_curve_carries_the_figures_of_the_curving_report() {
+    let dir = std::env::temp_dir().join(format!("corrugation-figures-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("small.toml");
+    std::fs::write(&config, common::SMALL_CONFIG).unwrap();
+    let csv = dir.join("sweep.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .args(["sweep", "--from-curve", "radius-m=300", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut reader = csv::Reader::from_path(&csv).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let row = reader.records().next().unwrap().unwrap();
+    let get = |name: &str| -> &str {
+        let i = header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("{name}"));
+        &row[i]
+    };
+    let num = |name: &str| -> f64 { get(name).parse().unwrap() };
+    let (_, rep) = curve_report(&Vehicle::default(), &Curve::paper()).unwrap();
+    let c = &rep.wheelsets[0].contacts;
+    for (side, w) in [("high", &c.high), ("low", &c.low)] {
+        assert_eq!(num(&format!("curve_y_over_q_{side}")), w.y_over_q);
+        assert_eq!(num(&format!("curve_nadal_margin_{side}")), w.nadal_margin);
+        assert_eq!(num(&format!("curve_wear_number_{side}_n")), w.wear_number_n);
+        assert_eq!(
+            num(&format!("curve_friction_work_rate_{side}_w")),
+            w.friction_work_rate_w
+        );
+        assert_eq!(
+            get(&format!("curve_flange_contact_{side}")),
+            w.flange_contact.to_string()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
