@@ -243,6 +243,23 @@ mod tests {
     }
 
     #[test]
+    fn the_example_line_resolves_every_row() {
+        let rows = parse_line_file(include_str!("../../examples/routes/metro_line.csv")).unwrap();
+        assert_eq!(rows.len(), 12);
+        let radii: Vec<f64> = rows
+            .iter()
+            .map(|r| {
+                resolve_row(r, &defaults(), Path::new("."))
+                    .unwrap()
+                    .curve
+                    .radius_m
+            })
+            .collect();
+        assert_eq!(radii.iter().cloned().fold(f64::INFINITY, f64::min), 250.0);
+        assert_eq!(radii.iter().cloned().fold(0.0, f64::max), 1200.0);
+    }
+
+    #[test]
     fn file_errors_and_row_errors() {
         for (text, want) in [
             ("name,radius_m,cant_mm\nA,300,100\n", "speed_kmh"),
