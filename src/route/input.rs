@@ -124,7 +124,12 @@ pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>, String> {
         let record = record.map_err(|e| format!("row {}: {e}", k + 1))?;
         let cells = column_of
             .iter()
-            .map(|c| c.and_then(|i| record.get(i)).unwrap_or("").to_string())
+            // One output line per row: line breaks inside a quoted cell become spaces.
+            .map(|c| {
+                c.and_then(|i| record.get(i))
+                    .unwrap_or("")
+                    .replace(['\n', '\r'], " ")
+            })
             .collect();
         rows.push(RawRow { row: k + 1, cells });
         if rows.len() > MAX_ROWS {
