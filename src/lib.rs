@@ -12,6 +12,7 @@ pub mod fmi;
 pub mod machine;
 pub mod mesh;
 pub mod report;
+pub mod route;
 pub mod run;
 pub mod stability;
 pub mod sweep;
