@@ -113,6 +113,23 @@ fn small_line_end_to_end_with_a_bad_row_resume_and_fingerprint() {
         );
         assert!((m - (xi + 1e-6)).abs() < 1e-12, "{xi} {m}");
     }
+    // --html on the finished CSV (resumed, nothing recomputed): the page names every curve
+    // in risk order, the failed one last with its reason.
+    let page = dir.join("line.html");
+    let mut with_html: Vec<&str> = vec!["route", s(&line), "--config", s(&config)];
+    with_html.extend(["--out", s(&full), "--html", s(&page)]);
+    let again = corrugation(&with_html);
+    assert_eq!(again.status.code(), Some(1), "{}", stderr(&again));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"), "{}", &html[..80]);
+    let at = |name: &str| {
+        html.find(name)
+            .unwrap_or_else(|| panic!("{name} not on the page"))
+    };
+    let first = report["ranking"][0].as_str().unwrap();
+    let second = report["ranking"][1].as_str().unwrap();
+    assert!(at(first) < at(second) && at(second) < at("Broken"));
+    assert!(html.contains("must be positive"));
     // The paper's curve: the leading wheelset's contacts as `curve` finds them, μ 0.4.
     assert!((curves[0]["contact_angle_deg"][0].as_f64().unwrap() - 43.8).abs() < 0.1);
     assert_eq!(curves[0]["mu"], 0.4);

@@ -16,6 +16,7 @@ use crate::sweep::{run_to_csv, CsvSummary};
 use crate::wheelset::resolve_wheel;
 
 use super::{finite, to_json, CliError, CliResult};
+use crate::report::route::RouteRowView;
 
 /// The long help of `corrugation route`.
 pub const LONG_ABOUT: &str = "\
@@ -105,6 +106,10 @@ pub struct RouteArgs {
     /// Print the report (summary and curves) as JSON on stdout instead of the table.
     #[arg(long)]
     json: bool,
+    /// Also write the line's report as one self-contained HTML page (works offline): the
+    /// curves ranked and coloured by margin, ξ_min per curve, the wavelength against speed.
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
 }
 
 /// The report of `corrugation route --json`.
@@ -183,10 +188,19 @@ pub fn run(args: &RouteArgs) -> CliResult {
         Some(j) => j,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    if let Some(path) = &args.html {
+        super::run::check_parent("--html", path)?;
+    }
     let summary = run_to_csv(&route, &args.out, jobs, true).map_err(CliError)?;
     let curves = curves_of(&summary);
     let failed = summary.failed;
     let ranked = by_risk(&curves);
+    if let Some(path) = &args.html {
+        let rows: Vec<RouteRowView> = ranked.iter().map(|c| row_view(c)).collect();
+        let title = args.file.display().to_string();
+        let page = crate::report::route::page(&rows, &title).map_err(CliError)?;
+        super::write_file(path, &page)?;
+    }
     if args.json {
         let report = RouteReport {
             file: args.file.clone(),
@@ -254,4 +268,33 @@ pub fn text_summary(s: &CsvSummary, ranked: &[&RouteCurve]) -> String {
     }
     out += "risk: lowest ξ_min first, then instability margin, then more unstable modes\n\n";
     out
+}
+
+/// A curve as the HTML route page shows it. The rows go to the page in `route`'s risk order;
+/// the page's own ordering (ascending ξ_min, failed rows last) is a stable sort, so it keeps
+/// the ties as `route` broke them.
+fn row_view(c: &RouteCurve) -> RouteRowView {
+    let missing = |what: &str| format!("no {what} in the row");
+    let error = c.error.clone().or_else(|| {
+        [
+            (c.radius_m, "radius"),
+            (c.cant_mm, "cant"),
+            (c.speed_kmh, "speed"),
+        ]
+        .iter()
+        .find(|(v, _)| v.is_none())
+        .map(|(_, what)| missing(what))
+    });
+    RouteRowView {
+        name: c.name.clone(),
+        radius_m: c.radius_m.unwrap_or(0.0),
+        cant_mm: c.cant_mm.unwrap_or(0.0),
+        speed_kmh: c.speed_kmh.unwrap_or(0.0),
+        prone_rail: c.prone_rail.clone(),
+        frequency_hz: c.frequency_at_min_hz,
+        wavelength_m: c.wavelength_at_min_m,
+        min_damping_ratio: c.min_damping_ratio,
+        margin: c.instability_margin.map(f64::abs),
+        error,
+    }
 }
