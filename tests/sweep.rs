@@ -209,13 +209,16 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     let out = corrugation(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_one_line_exit_2(&out, "other configuration");
     assert!(String::from_utf8_lossy(&out.stderr).contains("different sweep"));
-    // Without the fingerprint file, rows of other values are still refused.
-    std::fs::remove_file(dir.join("full.csv.sweep.json")).unwrap();
+    // Rows of other values are refused, and without the fingerprint file no row is resumed.
     let mut a = args(&full);
     a[1] = "traction-angle-deg=0,30".into();
     let out = corrugation(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_one_line_exit_2(&out, "rows of another sweep");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not a point of this sweep"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("different sweep"));
+    std::fs::remove_file(dir.join("full.csv.sweep.json")).unwrap();
+    let out = corrugation(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_one_line_exit_2(&out, "rows without a fingerprint");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("fingerprint"));
     assert_eq!(std::fs::read_to_string(&full).unwrap(), reference);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -361,5 +364,47 @@ fn bad_input_exits_2_with_one_line() {
     assert_one_line_exit_2(&result, "foreign CSV");
     assert!(String::from_utf8_lossy(&result.stderr).contains("another header"));
     assert_eq!(std::fs::read_to_string(out).unwrap(), "a,b\n1,2\n");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 22: two runs on one CSV never mix — a second one stops at once while the first holds
+/// the file's lock — and rows whose fingerprint is gone are not resumed.
+#[test]
+fn a_locked_csv_and_rows_without_a_fingerprint_are_refused() {
+    let dir = scratch("lock");
+    let config = dir.join("small.toml");
+    let out = dir.join("locked.csv");
+    let args = [
+        "sweep",
+        "traction-angle-deg=0,90",
+        "--config",
+        s(&config),
+        "--out",
+        s(&out),
+    ];
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(corrugation::sweep::output::lock_path(&out))
+        .unwrap();
+    lock.lock().unwrap();
+    let refused = corrugation(&args);
+    assert_one_line_exit_2(&refused, "locked");
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("being written by another sweep"));
+    assert!(!out.exists(), "the refused run wrote nothing");
+    lock.unlock().unwrap();
+
+    assert_ok(&corrugation(&args));
+    let full = std::fs::read_to_string(&out).unwrap();
+    std::fs::remove_file(corrugation::sweep::output::fingerprint_path(&out, "sweep")).unwrap();
+    let orphan = corrugation(&args);
+    assert_one_line_exit_2(&orphan, "no fingerprint");
+    assert!(String::from_utf8_lossy(&orphan.stderr).contains("fingerprint"));
+    assert_eq!(
+        std::fs::read_to_string(&out).unwrap(),
+        full,
+        "rows kept untouched"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -8,10 +8,14 @@
 //! * Resume: an existing file is read; its header must be this study's, and the fingerprint
 //!   next to it (`FILE.sweep.json` / `FILE.route.json`: parameters and values or the route's
 //!   rows, configuration, vehicle) must match, else the study stops with an error — rows of
-//!   two studies are never mixed. Its complete rows
+//!   two studies are never mixed; rows without a fingerprint are never resumed. Its complete rows
 //!   are kept (a partial last line, from a kill in mid-write, is dropped), the missing points
 //!   are computed and appended, and at the end the file is rewritten in sweep order: an
 //!   interrupted and resumed sweep gives the same bytes as an uninterrupted one.
+//! * One writer per file: the run holds an exclusive lock on `FILE.lock` ([`lock_path`]) from
+//!   start to end, and a second `sweep` or `route` on the same file stops at once with an
+//!   error instead of mixing or replacing rows; temporary files have names unique to the
+//!   process.
 //! * Numbers are written in Rust's shortest round-trip form (same value, same text). The values
 //!   themselves are reproducible for the same thread count: the parallel linear algebra (faer)
 //!   splits its sums by the number of threads, so another `jobs` changes the last digits. The
@@ -170,12 +174,51 @@ pub fn fingerprint_path(out: &Path, kind: &str) -> PathBuf {
     PathBuf::from(name)
 }
 
+/// The lock file of `out`: `out` with `.lock` appended. It is never removed (removing a lock
+/// file races with a process that has just opened it); it holds no data.
+pub fn lock_path(out: &Path) -> PathBuf {
+    let mut name = out.as_os_str().to_os_string();
+    name.push(".lock");
+    PathBuf::from(name)
+}
+
+/// Takes the exclusive lock of `out` for as long as the returned file lives (an advisory
+/// `flock` on [`lock_path`], released by the kernel when the process ends, however it ends).
+/// The lock is on a file of its own because the CSV itself is replaced by a rename.
+fn lock_output(out: &Path, kind: &str) -> Result<std::fs::File, String> {
+    let path = lock_path(out);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| format!("cannot create the lock file {}: {e}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(format!(
+            "{} is being written by another {kind} (it holds {}): wait for it to finish, or use another --out",
+            out.display(),
+            path.display()
+        )),
+        Err(std::fs::TryLockError::Error(e)) => {
+            Err(format!("cannot lock {}: {e}", path.display()))
+        }
+    }
+}
+
+/// Writes `text` to `path` through a temporary file unique to this process and call, renamed
+/// into place.
 fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let count = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let mut tmp = path.as_os_str().to_os_string();
-    tmp.push(".tmp");
+    tmp.push(format!(".{}.{count}.tmp", std::process::id()));
     let tmp = PathBuf::from(tmp);
     std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("cannot write {}: {e}", path.display())
+    })
 }
 
 /// Complete rows of an existing `out`, by point index.
@@ -222,7 +265,14 @@ fn existing_rows<S: CsvStudy>(
     let fingerprint = fingerprint_path(out, kind);
     let has_rows = complete.len() > header_line.len();
     if has_rows {
-        if let Ok(saved) = std::fs::read_to_string(&fingerprint) {
+        let saved = std::fs::read_to_string(&fingerprint).map_err(|_| {
+            format!(
+                "{} holds rows but its fingerprint {} is missing: nothing says which {kind} wrote them, so they are not resumed; delete the CSV or use another --out",
+                out.display(),
+                fingerprint.display()
+            )
+        })?;
+        {
             let mut saved: serde_json::Value =
                 serde_json::from_str(&saved).unwrap_or(serde_json::Value::Null);
             *threads = saved
@@ -301,6 +351,7 @@ pub fn run_to_csv<S: CsvStudy>(
     if jobs == 0 {
         return Err("--jobs must be at least 1".into());
     }
+    let _lock = lock_output(out, sweep.kind())?;
     let header = sweep.header();
     let header_line = csv_line(&header);
     let mut threads_before = None;
