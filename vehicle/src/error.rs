@@ -9,7 +9,7 @@ pub enum VehicleError {
     #[error("profile {name}: {reason}")]
     Profile { name: String, reason: String },
     /// A parameter is out of its physical range.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {name} = {}: {reason}", compact(*value))]
     Parameter {
         name: String,
         value: f64,
@@ -29,6 +29,16 @@ pub enum VehicleError {
     /// A vehicle TOML file could not be read or parsed.
     #[error("vehicle file: {0}")]
     VehicleFile(String),
+}
+
+/// A number for a message: as written for ordinary magnitudes, in scientific notation
+/// outside 1e−4 ≤ |x| < 1e9 (so that 1e308 prints as 1e308, not as 309 digits).
+pub fn compact(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
 }
 
 /// Shorthand for results of this crate.

@@ -125,7 +125,13 @@ impl Vehicle {
     /// Reads a vehicle from TOML text; missing keys take the default A-type values.
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let v: Vehicle = toml::from_str(text).map_err(|e| {
-            VehicleError::VehicleFile(e.to_string().lines().next().unwrap_or("").to_string())
+            let line = e
+                .span()
+                .map(|span| text[..span.start].matches('\n').count() + 1);
+            VehicleError::VehicleFile(match line {
+                Some(line) => format!("line {line}: {}", e.message().trim()),
+                None => e.message().trim().to_string(),
+            })
         })?;
         v.validate()?;
         Ok(v)
@@ -135,7 +141,12 @@ impl Vehicle {
     pub fn from_toml_file(path: &std::path::Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| VehicleError::VehicleFile(format!("{}: {e}", path.display())))?;
-        Self::from_toml_str(&text)
+        Self::from_toml_str(&text).map_err(|e| match e {
+            VehicleError::VehicleFile(reason) => {
+                VehicleError::VehicleFile(format!("{}: {reason}", path.display()))
+            }
+            other => other,
+        })
     }
 
     /// Checks every parameter's range.

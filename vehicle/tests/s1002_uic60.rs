@@ -106,3 +106,24 @@ fn wrong_units_and_non_finite_points_are_refused() {
     .unwrap_err();
     assert!(e.to_string().contains("millimetres"), "{e}");
 }
+
+/// Issue 22: a huge value prints in scientific notation, and a vehicle TOML error gives the
+/// line and the reason.
+#[test]
+fn messages_print_huge_numbers_short_and_toml_errors_with_their_reason() {
+    let e = corrugation_vehicle::VehicleError::Parameter {
+        name: "speed_mps".into(),
+        value: 2.8e305,
+        reason: "above 150 m/s".into(),
+    };
+    assert_eq!(
+        e.to_string(),
+        "invalid parameter speed_mps = 2.8e305: above 150 m/s"
+    );
+    let e = corrugation_vehicle::vehicle::Vehicle::from_toml_str(
+        "# a car\ncar_body_mass_kg = \"heavy\"\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("line 2") && e.contains("invalid type"), "{e}");
+}
