@@ -11,10 +11,10 @@ use serde::Serialize;
 use crate::route::input::RowDefaults;
 use crate::route::result::{by_risk, rank_by_risk, table, RouteCurve};
 use crate::route::Route;
-use crate::stability::{Fidelity, StabilityConfig};
+use crate::stability::Fidelity;
 use crate::sweep::{run_to_csv, CsvSummary};
-use crate::wheelset::resolve_wheel;
 
+use super::stability::load_config;
 use super::{finite, to_json, CliError, CliResult};
 use crate::report::route::RouteRowView;
 
@@ -132,23 +132,12 @@ pub const RISK_DEFINITION: &str = "lowest min_damping_ratio first, then the lowe
 
 /// Builds the route the arguments describe (all input checks, no solve).
 pub fn route_of(args: &RouteArgs) -> Result<Route, CliError> {
-    let mut config = match &args.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-            StabilityConfig::from_toml_str(&text)
-                .map_err(|e| CliError(format!("{}: {e}", path.display())))?
-        }
-        None => StabilityConfig::default(),
-    };
-    if let Some(f) = args.fidelity {
-        config.fidelity = f;
-    }
-    if let Some(wheel) = &args.wheel {
-        config.wheelset.wheel =
-            resolve_wheel(wheel).map_err(|e| CliError(format!("--wheel: {e}")))?;
-    }
-    config.validate().map_err(CliError)?;
+    let config = load_config(
+        args.config.as_deref(),
+        None,
+        args.fidelity,
+        args.wheel.as_deref(),
+    )?;
     let vehicle = match &args.vehicle {
         Some(path) => Vehicle::from_toml_file(path)?,
         None => Vehicle::default(),

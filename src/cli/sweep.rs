@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use clap::Args;
 use corrugation_vehicle::vehicle::Vehicle;
 
-use crate::stability::{Fidelity, StabilityConfig};
+use crate::stability::Fidelity;
 use crate::sweep::{parse_specs, run_to_csv, CsvSummary, Sweep};
-use crate::wheelset::resolve_wheel;
 
+use super::stability::load_config;
 use super::{to_json, CliError, CliResult};
 
 /// The long help of `corrugation sweep`.
@@ -110,23 +110,12 @@ pub struct SweepArgs {
 /// Builds the sweep the arguments describe (all input checks, no solve).
 pub fn sweep_of(args: &SweepArgs) -> Result<Sweep, CliError> {
     let specs = parse_specs(&args.parameters).map_err(CliError)?;
-    let mut config = match &args.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-            StabilityConfig::from_toml_str(&text)
-                .map_err(|e| CliError(format!("{}: {e}", path.display())))?
-        }
-        None => StabilityConfig::default(),
-    };
-    if let Some(f) = args.fidelity {
-        config.fidelity = f;
-    }
-    if let Some(wheel) = &args.wheel {
-        config.wheelset.wheel =
-            resolve_wheel(wheel).map_err(|e| CliError(format!("--wheel: {e}")))?;
-    }
-    config.validate().map_err(CliError)?;
+    let config = load_config(
+        args.config.as_deref(),
+        None,
+        args.fidelity,
+        args.wheel.as_deref(),
+    )?;
     let mut sweep = Sweep::new(specs, config, args.from_curve);
     sweep.equilibrium_per_point = args.equilibrium_per_point;
     if let Some(path) = &args.vehicle {
