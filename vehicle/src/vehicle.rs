@@ -121,6 +121,9 @@ impl Default for Vehicle {
     }
 }
 
+/// Largest FASTSIM grid dimension a vehicle may ask for (cells along each axis).
+pub const FASTSIM_GRID_MAX: usize = 200;
+
 impl Vehicle {
     /// Reads a vehicle from TOML text; missing keys take the default A-type values.
     pub fn from_toml_str(text: &str) -> Result<Self> {
@@ -181,6 +184,20 @@ impl Vehicle {
                 value: self.contact.poisson,
                 reason: "must lie in [0, 0.5)".into(),
             });
+        }
+        if let CreepLaw::Fastsim { nx, ny } = self.contact.creep_law {
+            // Each creep-force evaluation sweeps the nx × ny grid, and the curving evaluates
+            // thousands of them: a grid of 10⁵ × 10⁵ would run for days.
+            let largest = FASTSIM_GRID_MAX;
+            if !(2..=largest).contains(&nx) || !(2..=largest).contains(&ny) {
+                return Err(VehicleError::Parameter {
+                    name: "contact.creep_law.fastsim".into(),
+                    value: nx.max(ny) as f64,
+                    reason: format!(
+                        "the FASTSIM grid (nx {nx} × ny {ny}) must have 2–{largest} cells each way"
+                    ),
+                });
+            }
         }
         if self.semi_wheelbase_m >= self.bogie_semi_spacing_m {
             return Err(VehicleError::Parameter {

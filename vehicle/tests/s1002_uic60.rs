@@ -127,3 +127,15 @@ fn messages_print_huge_numbers_short_and_toml_errors_with_their_reason() {
     .to_string();
     assert!(e.contains("line 2") && e.contains("invalid type"), "{e}");
 }
+
+/// Issue 22: a FASTSIM grid that would run for days is refused when the vehicle is read.
+#[test]
+fn a_fastsim_grid_too_fine_is_refused() {
+    let text = "[contact]\ncreep_law = { fastsim = { nx = 100000, ny = 100000 } }\n";
+    let e = corrugation_vehicle::vehicle::Vehicle::from_toml_str(text)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("FASTSIM grid"), "{e}");
+    let fine = "[contact]\ncreep_law = { fastsim = { nx = 30, ny = 30 } }\n";
+    assert!(corrugation_vehicle::vehicle::Vehicle::from_toml_str(fine).is_ok());
+}
