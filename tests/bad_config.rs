@@ -126,3 +126,31 @@ fn a_bare_command_line_names_the_commands() {
         assert!(stderr.contains(command), "{stderr}");
     }
 }
+
+/// `--max-memory-gib` sets the limit of the size check on every model command.
+#[test]
+fn the_memory_limit_flag_refuses_a_model_that_needs_more() {
+    for command in ["stability", "run", "sweep", "route"] {
+        let mut args = vec![command, "--max-memory-gib", "0.01"];
+        match command {
+            "sweep" => args.extend(["mu=0.3", "--out", "/tmp/never-written.csv"]),
+            "route" => args.extend(["examples/routes/metro_line.csv", "--out", "/tmp/never.csv"]),
+            _ => {}
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("run corrugation");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains("too large"), "{args:?}: {stderr}");
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .args(["stability", "--max-memory-gib", "nan"])
+        .output()
+        .expect("run corrugation");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--max-memory-gib"));
+}

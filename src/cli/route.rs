@@ -97,6 +97,11 @@ pub struct RouteArgs {
     /// drawing file (.toml); overrides the configuration's.
     #[arg(long)]
     wheel: Option<String>,
+    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
+    /// configuration estimated to need more is refused before anything is built, naming what
+    /// makes it large. Overrides `[solver] max_memory_gib`.
+    #[arg(long, value_name = "GIB")]
+    max_memory_gib: Option<f64>,
     /// Threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
@@ -137,6 +142,7 @@ pub fn route_of(args: &RouteArgs) -> Result<Route, CliError> {
         None,
         args.fidelity,
         args.wheel.as_deref(),
+        args.max_memory_gib,
     )?;
     let vehicle = match &args.vehicle {
         Some(path) => Vehicle::from_toml_file(path)?,

@@ -117,6 +117,11 @@ pub struct RunArgs {
     /// passes it as the FMU's `wheel` parameter.
     #[arg(long)]
     wheel: Option<String>,
+    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
+    /// configuration estimated to need more is refused before anything is built, naming what
+    /// makes it large. Overrides `[solver] max_memory_gib`.
+    #[arg(long, value_name = "GIB")]
+    max_memory_gib: Option<f64>,
     /// The FMU to use [default: target/fmu/WheelsetTrackStability.fmu, packaged if missing].
     #[arg(long, value_name = "PATH", conflicts_with = "in_process")]
     fmu: Option<PathBuf>,
@@ -240,6 +245,7 @@ pub fn report_and_library(
         args.mu,
         args.fidelity,
         args.wheel.as_deref(),
+        args.max_memory_gib,
     )?;
     adopt_vehicle_profiles(&mut config, &vehicle)?;
     let config_file = args

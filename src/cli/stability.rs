@@ -82,6 +82,11 @@ pub struct StabilityArgs {
     /// overrides the configuration's `[wheelset] wheel`.
     #[arg(long)]
     wheel: Option<String>,
+    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
+    /// configuration estimated to need more is refused before anything is built, naming what
+    /// makes it large. Overrides `[solver] max_memory_gib`.
+    #[arg(long, value_name = "GIB")]
+    max_memory_gib: Option<f64>,
     /// Wheel profile of the contacts and of the wheelset mesh's tread: LM or a .prw/.csv file
     /// (overrides the configuration's `wheel_profile`).
     #[arg(long)]
@@ -114,19 +119,23 @@ pub struct StabilityArgs {
 }
 
 /// The configuration of `--config FILE` (the defaults without it) with the `--mu`,
-/// `--fidelity` and `--wheel` overrides, validated.
+/// `--fidelity`, `--wheel` and `--max-memory-gib` overrides, validated.
 pub fn load_config(
     path: Option<&Path>,
     mu: Option<f64>,
     fidelity: Option<Fidelity>,
     wheel: Option<&str>,
+    max_memory_gib: Option<f64>,
 ) -> Result<StabilityConfig, CliError> {
+    let in_file = |e: String| match path {
+        Some(path) => CliError(format!("{}: {e}", path.display())),
+        None => CliError(e),
+    };
     let mut config = match path {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-            StabilityConfig::from_toml_str(&text)
-                .map_err(|e| CliError(format!("{}: {e}", path.display())))?
+            StabilityConfig::parse_toml_str(&text).map_err(in_file)?
         }
         None => StabilityConfig::default(),
     };
@@ -140,7 +149,10 @@ pub fn load_config(
         config.wheelset.wheel =
             resolve_wheel(wheel).map_err(|e| CliError(format!("--wheel: {e}")))?;
     }
-    config.validate().map_err(CliError)?;
+    if let Some(gib) = max_memory_gib {
+        config.solver.max_memory_gib = Some(finite("--max-memory-gib", gib)?);
+    }
+    config.validate().map_err(in_file)?;
     Ok(config)
 }
 
@@ -170,6 +182,7 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         args.mu,
         args.fidelity,
         args.wheel.as_deref(),
+        args.max_memory_gib,
     )?;
     if let Some(profile) = &args.wheel_profile {
         config.wheel_profile.clone_from(profile);

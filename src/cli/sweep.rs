@@ -96,6 +96,11 @@ pub struct SweepArgs {
     /// ep2792502) or a wheel drawing file (.toml); overrides the configuration's.
     #[arg(long)]
     wheel: Option<String>,
+    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
+    /// configuration estimated to need more is refused before anything is built, naming what
+    /// makes it large. Overrides `[solver] max_memory_gib`.
+    #[arg(long, value_name = "GIB")]
+    max_memory_gib: Option<f64>,
     /// Threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
@@ -115,6 +120,7 @@ pub fn sweep_of(args: &SweepArgs) -> Result<Sweep, CliError> {
         None,
         args.fidelity,
         args.wheel.as_deref(),
+        args.max_memory_gib,
     )?;
     let mut sweep = Sweep::new(specs, config, args.from_curve);
     sweep.equilibrium_per_point = args.equilibrium_per_point;

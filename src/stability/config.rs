@@ -193,8 +193,16 @@ impl Default for StabilityConfig {
 }
 
 impl StabilityConfig {
-    /// Reads a TOML configuration; unknown keys are errors.
+    /// Reads and validates a TOML configuration; unknown keys are errors.
     pub fn from_toml_str(text: &str) -> Result<StabilityConfig, String> {
+        let config = Self::parse_toml_str(text)?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Reads a TOML configuration without validating its values (for callers that override
+    /// some of them first and validate the result); unknown keys are errors.
+    pub fn parse_toml_str(text: &str) -> Result<StabilityConfig, String> {
         let config: StabilityConfig = toml::from_str(text).map_err(|e| {
             let line = e
                 .span()
@@ -204,7 +212,6 @@ impl StabilityConfig {
                 None => format!("configuration: {}", e.message()),
             }
         })?;
-        config.validate()?;
         Ok(config)
     }
 
