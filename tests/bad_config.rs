@@ -154,3 +154,21 @@ fn the_memory_limit_flag_refuses_a_model_that_needs_more() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--max-memory-gib"));
 }
+
+/// `stability --dry-run` prints the estimate and builds nothing (in well under a second).
+#[test]
+fn dry_run_prints_the_estimate_without_building() {
+    let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .args(["stability", "--dry-run", "--json"])
+        .output()
+        .expect("run corrugation");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let estimate: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let equations = estimate["equations"].as_f64().unwrap();
+    assert!((15_000.0..40_000.0).contains(&equations), "{estimate}");
+    assert!(estimate["assembly_bytes"].as_f64().unwrap() > 0.0);
+}

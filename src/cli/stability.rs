@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::stability::model_size::ModelSizeEstimate;
 use crate::stability::vtk::mode_shape_vtk;
 use crate::stability::{
     Fidelity, OperatingPoint, PreparedAnalysis, Shares, StabilityConfig, StabilityReport,
@@ -70,8 +71,9 @@ pub struct StabilityArgs {
     #[arg(long, allow_negative_numbers = true)]
     normal_force_low_n: Option<f64>,
     /// Where the high wheel's contact sits on the wheel profile (mm from the tread datum,
-    /// toward the field side), e.g. from `corrugation curve --json`; default: the first point
-    /// from the tread datum whose slope is the contact angle.
+    /// toward the field side), e.g. from `corrugation curve --json`; default: where the
+    /// profile pair's rigid contact gives both contact angles at one lateral displacement of
+    /// the wheelset (docs/model.md, src/stability/placement.rs).
     #[arg(long, allow_negative_numbers = true)]
     wheel_position_high_mm: Option<f64>,
     /// Where the low wheel's contact sits on the wheel profile (mm from the tread datum).
@@ -87,6 +89,10 @@ pub struct StabilityArgs {
     /// makes it large. Overrides `[solver] max_memory_gib`.
     #[arg(long, value_name = "GIB")]
     max_memory_gib: Option<f64>,
+    /// Check the inputs and print the model's estimated size (equations, nodes, memory to
+    /// assemble) without building or solving it.
+    #[arg(long)]
+    dry_run: bool,
     /// Wheel profile of the contacts and of the wheelset mesh's tread: LM or a .prw/.csv file
     /// (overrides the configuration's `wheel_profile`).
     #[arg(long)]
@@ -191,6 +197,15 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         config.rail_profile.clone_from(profile);
     }
     config.validate().map_err(CliError)?;
+    if args.dry_run {
+        let estimate = ModelSizeEstimate::of(&config).map_err(CliError)?;
+        if args.json {
+            println!("{}", to_json(&estimate)?);
+        } else {
+            print!("{}", dry_run_text(&estimate));
+        }
+        return Ok(());
+    }
     let traction = |flag: &str, own: Option<f64>| -> Result<f64, CliError> {
         match own {
             Some(alpha) => finite(flag, alpha),
@@ -365,4 +380,21 @@ fn coupling_table(k: &crate::stability::coupling::CouplingReport) -> String {
         );
     }
     out
+}
+
+/// The estimate of `--dry-run` as a table.
+fn dry_run_text(e: &ModelSizeEstimate) -> String {
+    format!(
+        "model size (estimated from the configuration, src/stability/model_size.rs):\n  \
+         wheels {:.0} nodes, axle {:.0} nodes\n  rails {:.0} stations each, {:.0} equations\n  \
+         sleepers {:.0}, support spring-dashpots {:.0}\n  equations {:.0}, memory to assemble {:.0} MiB\n",
+        e.wheel_nodes,
+        e.axle_nodes,
+        e.rail_stations,
+        e.rail_equations,
+        e.sleepers,
+        e.support_springs,
+        e.equations,
+        e.assembly_bytes / (1024.0 * 1024.0)
+    )
 }
