@@ -1,7 +1,9 @@
 //! Issue 22 item 6: the readers of user input never panic, and every error they give is one
 //! line. Property tests (proptest) on mutations of valid inputs and on arbitrary text: the
-//! configuration (TOML), the Simpack and CSV profile readers and the FMI model description.
+//! configuration (TOML), the Simpack and CSV profile readers, the FMI model description and
+//! the SSP readers (SystemStructure.ssd, .ssv).
 
+use corrugation::cosim::ssd::{ParameterSet, SystemStructure};
 use corrugation::fmi::model_description::ModelDescription;
 use corrugation::stability::config::StabilityConfig;
 use corrugation_vehicle::{Profile, ProfileKind};
@@ -131,14 +133,84 @@ proptest! {
         cut in 0usize..40,
         insert in "[ <>\"=/a-zA-Z0-9.-]{0,20}",
     ) {
-        let i = at.index(C_FMU_DESCRIPTION.len());
-        let i = (0..=i).rev().find(|&j| C_FMU_DESCRIPTION.is_char_boundary(j)).unwrap_or(0);
-        let end = (i + cut).min(C_FMU_DESCRIPTION.len());
-        let end = (end..=C_FMU_DESCRIPTION.len())
-            .find(|&j| C_FMU_DESCRIPTION.is_char_boundary(j))
-            .unwrap_or(C_FMU_DESCRIPTION.len());
-        let xml = format!("{}{insert}{}", &C_FMU_DESCRIPTION[..i], &C_FMU_DESCRIPTION[end..]);
+        let xml = damaged(C_FMU_DESCRIPTION, at, cut, &insert);
         if let Err(e) = ModelDescription::parse(&xml) {
+            prop_assert!(one_line(&e.to_string()), "{e}");
+        }
+    }
+}
+
+/// A small SSP system (two components, one connection, an inline parameter set) and a
+/// parameter file, for the SSP readers.
+const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="Pair">
+  <ssd:System name="Pair">
+    <ssd:Elements>
+      <ssd:Component name="a" source="resources/A.fmu">
+        <ssd:Connectors>
+          <ssd:Connector name="u" kind="input"><ssc:Real/></ssd:Connector>
+          <ssd:Connector name="x" kind="output"><ssc:Real unit="m"/></ssd:Connector>
+        </ssd:Connectors>
+        <ssd:ParameterBindings><ssd:ParameterBinding source="resources/a.ssv"/></ssd:ParameterBindings>
+      </ssd:Component>
+      <ssd:Component name="b" source="resources/B.fmu" implementation="CoSimulation">
+        <ssd:Connectors>
+          <ssd:Connector name="u" kind="input"/>
+          <ssd:Connector name="n" kind="output"><ssc:Integer/></ssd:Connector>
+        </ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="a" startConnector="x" endElement="b" endConnector="u"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+"#;
+
+const SSV: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="a">
+  <ssv:Parameters>
+    <ssv:Parameter name="T"><ssv:Real value="0.5" unit="s"/></ssv:Parameter>
+    <ssv:Parameter name="method"><ssv:Integer value="2"/></ssv:Parameter>
+    <ssv:Parameter name="label"><ssv:String value="x"/></ssv:Parameter>
+  </ssv:Parameters>
+</ssv:ParameterSet>
+"#;
+
+/// `text` with `cut` bytes from (about) `at` replaced by `insert`, on character boundaries.
+fn damaged(text: &str, at: prop::sample::Index, cut: usize, insert: &str) -> String {
+    let i = at.index(text.len());
+    let i = (0..=i)
+        .rev()
+        .find(|&j| text.is_char_boundary(j))
+        .unwrap_or(0);
+    let end = (i + cut).min(text.len());
+    let end = (end..=text.len())
+        .find(|&j| text.is_char_boundary(j))
+        .unwrap_or(text.len());
+    format!("{}{insert}{}", &text[..i], &text[end..])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 400,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261224),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn damaged_ssp_systems_and_parameter_sets_fail_in_one_line(
+        at in any::<prop::sample::Index>(),
+        cut in 0usize..40,
+        insert in "[ <>\"=/:a-zA-Z0-9.-]{0,20}",
+    ) {
+        prop_assert!(SystemStructure::parse(SSD).is_ok());
+        if let Err(e) = SystemStructure::parse(&damaged(SSD, at, cut, &insert)) {
+            prop_assert!(one_line(&e.to_string()), "{e}");
+        }
+        prop_assert!(ParameterSet::parse(SSV, "a.ssv").is_ok());
+        if let Err(e) = ParameterSet::parse(&damaged(SSV, at, cut, &insert), "a.ssv") {
             prop_assert!(one_line(&e.to_string()), "{e}");
         }
     }
