@@ -455,22 +455,18 @@ impl corrugation_fmi2::Model for Model {
     /// One byte: whether the configuration was fixed (the configuration itself is derived
     /// again on restore, see the module documentation).
     fn encode_saved(saved: &Saved) -> Result<Vec<u8>, String> {
-        Ok(vec![(saved.frozen.is_some() || saved.refreeze) as u8])
+        Ok(corrugation_fmi2::state::encode_fixed_flag(
+            saved.frozen.is_some() || saved.refreeze,
+        ))
     }
 
     fn decode_saved(bytes: &[u8]) -> Result<Saved, String> {
-        match bytes {
-            [flag @ (0 | 1)] => Ok(Saved {
-                frozen: None,
-                analysed: None,
-                prepared: None,
-                refreeze: *flag == 1,
-            }),
-            _ => Err(format!(
-                "the model part of the state is {} bytes, expected one flag",
-                bytes.len()
-            )),
-        }
+        Ok(Saved {
+            frozen: None,
+            analysed: None,
+            prepared: None,
+            refreeze: corrugation_fmi2::state::decode_fixed_flag(bytes)?,
+        })
     }
 }
 

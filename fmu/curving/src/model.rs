@@ -333,21 +333,17 @@ impl corrugation_fmi2::Model for Model {
 
     /// One byte: whether the vehicle was fixed.
     fn encode_saved(saved: &Saved) -> Result<Vec<u8>, String> {
-        Ok(vec![(saved.frozen.is_some() || saved.refreeze) as u8])
+        Ok(corrugation_fmi2::state::encode_fixed_flag(
+            saved.frozen.is_some() || saved.refreeze,
+        ))
     }
 
     fn decode_saved(bytes: &[u8]) -> Result<Saved, String> {
-        match bytes {
-            [flag @ (0 | 1)] => Ok(Saved {
-                frozen: None,
-                solver: None,
-                analysed: None,
-                refreeze: *flag == 1,
-            }),
-            _ => Err(format!(
-                "the model part of the state is {} bytes, expected one flag",
-                bytes.len()
-            )),
-        }
+        Ok(Saved {
+            frozen: None,
+            solver: None,
+            analysed: None,
+            refreeze: corrugation_fmi2::state::decode_fixed_flag(bytes)?,
+        })
     }
 }

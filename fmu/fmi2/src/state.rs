@@ -266,6 +266,24 @@ impl<'a> Reader<'a> {
     }
 }
 
+/// The model part of a state for a model that keeps, besides its values, only whether its
+/// configuration was fixed (both FMUs of the project: the configuration itself is derived
+/// again from the parameters on restore): one byte, 0 or 1.
+pub fn encode_fixed_flag(fixed: bool) -> Vec<u8> {
+    vec![u8::from(fixed)]
+}
+
+/// Reads [`encode_fixed_flag`]'s byte; anything else is an error naming what it found.
+pub fn decode_fixed_flag(bytes: &[u8]) -> Result<bool, String> {
+    match bytes {
+        [flag @ (0 | 1)] => Ok(*flag == 1),
+        _ => Err(format!(
+            "the model part of the state is {} bytes, expected one flag",
+            bytes.len()
+        )),
+    }
+}
+
 /// FNV-1a, 64 bits.
 pub fn fnv1a_64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
