@@ -17,86 +17,16 @@
 
 mod support;
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use support::{cdylib, deps_dir, SMALL_CONFIG};
+use support::python::{fmpy_python, run};
+use support::{cdylib, cdylib_named, SMALL_CONFIG};
 
 use corrugation::cosim::ssp::write_curve_to_stability;
 use corrugation::cosim::{CosimSystem, InputSampling, RunOptions};
 use corrugation::fmi::archive::TempDir;
-use corrugation::fmi::package::package;
+use corrugation::fmi::package::{package, CURVING_CDYLIB_FILE_NAME};
 use corrugation::fmi::Value;
-
-const CURVING_CDYLIB: &str = "libcorrugation_fmu_curving.so";
-
-fn curving_cdylib() -> PathBuf {
-    let deps = deps_dir();
-    let candidates = [
-        deps.join(CURVING_CDYLIB),
-        deps.parent().unwrap().join(CURVING_CDYLIB),
-    ];
-    candidates.iter().find(|p| p.is_file()).cloned().unwrap_or_else(|| {
-        panic!(
-            "the corrugation-fmu-curving cdylib is in none of {candidates:?}: run \
-             `cargo test --release --workspace` or `cargo build --release -p corrugation-fmu-curving`"
-        )
-    })
-}
-
-fn run(command: &mut Command) -> Result<String, String> {
-    let shown = format!("{command:?}");
-    let output = command
-        .output()
-        .map_err(|e| format!("cannot run {shown}: {e}"))?;
-    if output.status.success() {
-        Ok(String::from_utf8_lossy(&output.stdout).into_owned())
-    } else {
-        Err(format!(
-            "{shown} failed ({}):\n{}\n{}",
-            output.status,
-            String::from_utf8_lossy(&output.stdout),
-            String::from_utf8_lossy(&output.stderr)
-        ))
-    }
-}
-
-/// The venv's python with fmpy, creating the venv if needed (as fmu/tests/fmpy.rs).
-fn fmpy_python() -> PathBuf {
-    let target = deps_dir()
-        .ancestors()
-        .nth(2)
-        .expect("target/<profile>/deps")
-        .to_path_buf();
-    let venv = target.join("fmpy-venv");
-    let python = venv.join("bin/python");
-    let has =
-        |p: &Path| p.is_file() && run(Command::new(p).args(["-c", "import fmpy.ssp.ssd"])).is_ok();
-    if !has(&python) {
-        eprintln!("creating {} with fmpy", venv.display());
-        run(Command::new("python3").arg("-m").arg("venv").arg(&venv))
-            .and_then(|_| {
-                run(Command::new(venv.join("bin/pip")).args([
-                    "install",
-                    "--quiet",
-                    "--disable-pip-version-check",
-                    "fmpy",
-                ]))
-            })
-            .unwrap_or_else(|e| {
-                panic!(
-                    "this test needs a venv with fmpy at {}: {e}",
-                    venv.display()
-                )
-            });
-        assert!(
-            has(&python),
-            "fmpy is not importable from {}",
-            python.display()
-        );
-    }
-    python
-}
 
 const SCRIPT: &str = r#""""Runs an .ssp with fmpy's SSP support (fmpy.ssp.ssd) and fmpy's FMI 2.0 host (FMU2Slave).
 
@@ -266,7 +196,8 @@ fn curve_to_stability_agrees_with_corrugation_run_in_our_master_and_in_fmpy() {
     let stability = dir.path().join("WheelsetTrackStability.fmu");
     let curving = dir.path().join("VehicleCurving.fmu");
     package(&cdylib(), &stability).unwrap_or_else(|e| panic!("packaging: {e}"));
-    package(&curving_cdylib(), &curving).unwrap_or_else(|e| panic!("packaging: {e}"));
+    package(&cdylib_named(CURVING_CDYLIB_FILE_NAME), &curving)
+        .unwrap_or_else(|e| panic!("packaging: {e}"));
     let ssp = dir.path().join("CurveToStability.ssp");
     let written = write_curve_to_stability(&curving, &stability, &ssp).unwrap();
     assert_eq!(written.connections.len(), 15, "{:?}", written.connections);

@@ -230,13 +230,10 @@ fn check_gap(contact: &WheelContact, gap_m: [f64; 2]) -> Result<(), String> {
         return Ok(());
     }
     Err(format!(
-        "the {} wheel's contact point is {:.1} mm laterally and {:.1} mm vertically from the \
+        "the {}'s contact point is {:.1} mm laterally and {:.1} mm vertically from the \
          rail's (at most {:.0} and {:.0} mm): the track's gauge_m and the wheelset \
          (back_to_back_m, the wheel profile, rolling_radius_m) do not fit together",
-        match contact.side {
-            Side::High => "high",
-            Side::Low => "low",
-        },
+        contact.side.group_name(),
         1e3 * gap_m[0],
         1e3 * gap_m[1],
         1e3 * GAP_LIMITS_M[0],
