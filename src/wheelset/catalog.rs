@@ -1,15 +1,13 @@
-//! Built-in named wheels: [`builtin_wheel`], [`builtin_wheel_names`], and [`resolve_wheel`]
-//! for a configuration's `wheel = "NAME" | "FILE.toml" | "FILE.csv"`. Dimensions and their sources:
-//! `docs/wheelset.md`, "Built-in wheels".
+//! Built-in named wheels: [`builtin_wheel`], [`builtin_wheel_names`], and the default wheel
+//! (`paper`); a configuration's `wheel = "NAME" | "FILE.toml" | "FILE.csv"` is resolved by
+//! [`super::drawing::resolve_wheel`]. Dimensions and their sources: `docs/wheelset.md`,
+//! "Built-in wheels".
 //!
 //! All three are 840 mm wheels with the rim, tread and hub of the `generic` wheel (rim width
 //! 135 mm, rim inner radius 360 mm, hub 180 mm long, Ø280 outside, Ø195 bore); the tread is
 //! the built-in LM profile of `corrugation-vehicle` (the contact's profile, tape circle 70 mm
 //! from the flange back).
 
-use std::path::Path;
-
-use super::outline::WheelOutline;
 use super::section::{TreadContour, WheelSection};
 use super::web::WebPoint;
 use crate::fe::ModelError;
@@ -32,30 +30,9 @@ pub fn builtin_wheel(name: &str) -> Result<WheelSection, ModelError> {
     }
 }
 
-/// Resolves a configuration's wheel: a built-in name, or a path ending in `.toml` holding the
-/// `[wheel]` table's keys (at its top level, or under one `[wheel]` table), or a path ending in
-/// `.csv` holding a closed outline ([`WheelOutline::from_file`]), which gives an outline wheel
-/// ([`WheelSection::from_outline`]) with the default LM tread until the contact's wheel profile
-/// replaces it ([`WheelSection::with_wheel_profile`]). Errors name the file and the fault.
-pub fn resolve_wheel(spec: &str) -> Result<WheelSection, ModelError> {
-    let lower = spec.to_ascii_lowercase();
-    if lower.ends_with(".csv") {
-        let outline = WheelOutline::from_file(Path::new(spec))?;
-        let (tread, tape) = lm_tread();
-        return WheelSection::from_outline(outline, tread, tape);
-    }
-    if lower.ends_with(".toml") {
-        let text = std::fs::read_to_string(spec)
-            .map_err(|e| ModelError(format!("wheel file `{spec}`: {e}")))?;
-        return super::drawing::wheel_from_toml_str(&text, spec)
-            .map_err(|e| ModelError(format!("wheel file `{spec}`: {}", e.0)));
-    }
-    builtin_wheel(spec)
-}
-
 /// The default tread: the built-in LM profile of `corrugation-vehicle`, whose back offset
 /// (70 mm) is the tape offset.
-fn lm_tread() -> (TreadContour, f64) {
+pub(super) fn lm_tread() -> (TreadContour, f64) {
     let lm = corrugation_vehicle::wheel_profile("LM")
         .expect("the built-in LM wheel profile is constructed from fixed data");
     let tread = TreadContour::from_profile(&lm).expect("LM is a wheel profile");
@@ -122,6 +99,13 @@ pub fn paper() -> WheelSection {
         name: "paper".into(),
         web: straight_web(0.060, -0.020, 0.046, 0.056, 0.360, 0.140),
         ..generic()
+    }
+}
+
+/// The default wheel is the paper's.
+impl Default for WheelSection {
+    fn default() -> Self {
+        paper()
     }
 }
 

@@ -1,7 +1,7 @@
 //! Reading a [`WheelSection`] from a configuration, and writing it back.
 //!
 //! A configuration's `wheel` is either a string, a built-in name, a `.toml` file or a `.csv`
-//! outline ([`super::catalog::resolve_wheel`], [`super::outline_wheel`]), or a table whose keys override a base wheel:
+//! outline ([`resolve_wheel`], [`super::outline_wheel`]), or a table whose keys override a base wheel:
 //!
 //! ```toml
 //! [wheelset.wheel]
@@ -28,7 +28,7 @@
 //! is written as its name, its derived dimensions and its outline's points; that table does
 //! not read back (give the `.csv` file again).
 
-use super::catalog::{builtin_wheel, resolve_wheel, straight_web};
+use super::catalog::{builtin_wheel, lm_tread, straight_web};
 use super::outline::WheelOutline;
 use super::section::WheelSection;
 use super::web::WebPoint;
@@ -164,6 +164,27 @@ impl WheelTable {
         s.validate()?;
         Ok(s)
     }
+}
+
+/// Resolves a configuration's wheel: a built-in name, or a path ending in `.toml` holding the
+/// `[wheel]` table's keys (at its top level, or under one `[wheel]` table), or a path ending in
+/// `.csv` holding a closed outline ([`WheelOutline::from_file`]), which gives an outline wheel
+/// ([`WheelSection::from_outline`]) with the default LM tread until the contact's wheel profile
+/// replaces it ([`WheelSection::with_wheel_profile`]). Errors name the file and the fault.
+pub fn resolve_wheel(spec: &str) -> Result<WheelSection, ModelError> {
+    let lower = spec.to_ascii_lowercase();
+    if lower.ends_with(".csv") {
+        let outline = WheelOutline::from_file(std::path::Path::new(spec))?;
+        let (tread, tape) = lm_tread();
+        return WheelSection::from_outline(outline, tread, tape);
+    }
+    if lower.ends_with(".toml") {
+        let text = std::fs::read_to_string(spec)
+            .map_err(|e| ModelError(format!("wheel file `{spec}`: {e}")))?;
+        return wheel_from_toml_str(&text, spec)
+            .map_err(|e| ModelError(format!("wheel file `{spec}`: {}", e.0)));
+    }
+    builtin_wheel(spec)
 }
 
 /// Reads a wheel file's text (the `[wheel]` keys at the top level or under `[wheel]`);

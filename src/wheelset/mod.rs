@@ -25,11 +25,14 @@ pub mod drawing;
 pub mod mesh;
 pub mod outline;
 pub mod outline_wheel;
+pub mod quad_mesh;
 pub mod section;
 pub mod section_mesh;
+pub mod tread;
 pub mod web;
 
-pub use catalog::{builtin_wheel, builtin_wheel_names, resolve_wheel};
+pub use catalog::{builtin_wheel, builtin_wheel_names};
+pub use drawing::resolve_wheel;
 pub use mesh::{AxleMesh, WheelMesh};
 pub use section::{pappus_volume, TreadContour, WheelSection};
 pub use section_mesh::SectionMesh;

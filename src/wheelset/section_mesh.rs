@@ -15,23 +15,9 @@
 //! revolved hexahedra's positive too (r > 0).
 
 use super::outline_wheel::OUTLINE_ELEMENT_SIZE_FACTOR;
+pub use super::quad_mesh::{quad_corner_jacobians, SectionMesh};
 use super::section::WheelSection;
 use crate::fe::ModelError;
-
-/// A structured quadrilateral mesh of the section.
-#[derive(Debug, Clone)]
-pub struct SectionMesh {
-    /// Node coordinates (a, r) (m).
-    pub nodes: Vec<[f64; 2]>,
-    /// Quads, counterclockwise in (a, r).
-    pub quads: Vec<[usize; 4]>,
-    /// Nodes of the tread contour (rim top row), in increasing a.
-    pub tread_nodes: Vec<usize>,
-    /// Quads of the rim top row; `tread_quads[i]` spans `tread_nodes[i]..tread_nodes[i + 1]`.
-    pub tread_quads: Vec<usize>,
-    /// Nodes of the bore (r = R_bore), in increasing a.
-    pub bore_nodes: Vec<usize>,
-}
 
 /// Number of divisions of a length at element size h: max(min, ⌈len/h⌉).
 fn divisions(len: f64, h: f64, min: usize) -> usize {
@@ -48,15 +34,6 @@ fn columns(x0: f64, web: &[f64], x1: f64, d0: usize, d1: usize) -> Vec<f64> {
     out.extend_from_slice(web);
     out.extend((1..=d1).map(|i| w1 + (x1 - w1) * i as f64 / d1 as f64));
     out
-}
-
-/// The four corner Jacobians of a quad (p0..p3 counterclockwise): `(p_{k+1} − p_k) ×
-/// (p_{k−1} − p_k)` at corner k.
-pub fn quad_corner_jacobians(p: [[f64; 2]; 4]) -> [f64; 4] {
-    std::array::from_fn(|k| {
-        let (c, n, prev) = (p[k], p[(k + 1) % 4], p[(k + 3) % 4]);
-        (n[0] - c[0]) * (prev[1] - c[1]) - (n[1] - c[1]) * (prev[0] - c[0])
-    })
 }
 
 impl SectionMesh {
@@ -233,17 +210,5 @@ impl SectionMesh {
                 ]);
             }
         }
-    }
-
-    /// The tread quad spanning axial position `a` and the mesh's (faceted) contour radius
-    /// there; `a` is clamped to the rim.
-    pub fn tread_at(&self, a: f64) -> (usize, f64, f64) {
-        let at = |i: usize| self.nodes[self.tread_nodes[i]];
-        let last = self.tread_nodes.len() - 1;
-        let a = a.clamp(at(0)[0], at(last)[0]);
-        let i = (0..last).find(|&i| a <= at(i + 1)[0]).unwrap_or(last - 1);
-        let (p, q) = (at(i), at(i + 1));
-        let r = p[1] + (q[1] - p[1]) * (a - p[0]) / (q[0] - p[0]);
-        (i, a, r)
     }
 }
