@@ -31,9 +31,11 @@ use super::factor::{PencilAnalysis, ShiftedFactor};
 use super::sparse_ops::{dot, norm};
 use super::EigenError;
 use crate::fe::SystemMatrices;
-use lanczos::{lanczos_run, MBasis, RunLimits};
+use lanczos::{lanczos_run, RunLimits};
+use m_basis::MBasis;
 
 mod lanczos;
+mod m_basis;
 mod refinement;
 
 /// Settings of the real-mode extraction.

@@ -14,51 +14,70 @@
 //! gives the best pairs that subspace holds. A vector that collapses in the deflation was a
 //! copy of a mode already found and is dropped.
 
-use faer::Mat;
+use faer::{Mat, MatRef};
 
 use super::super::dense_ops::{
     column, dot_columns, symmetric_eigen, tall_times_add, tall_transpose_times,
 };
 use super::super::factor::ShiftedFactor;
 use super::super::sparse_ops::symmetric_matmat;
-use super::lanczos::{cholesky_qr2, LanczosRun, MBasis, RunLimits};
+use super::m_basis::{cholesky_qr2, MBasis};
 use crate::fe::SystemMatrices;
 
 /// Fraction of its M-norm a refined vector must keep when the modes found are deflated out;
 /// below it, the vector was (a copy of) one of them.
 const KEPT_FRACTION: f64 = 0.1;
 
-/// Refines the Ritz vectors `x` (n × r, M-normalised, converged but failing the residual) and
-/// appends to `run` those that now pass, with their Rayleigh quotients as eigenvalues.
+/// The modes [`refine_rejected`] adds: eigenvalues, true residuals, M-normalised vectors and
+/// their mass products (n × r').
+pub(super) struct RefinedModes {
+    pub values: Vec<f64>,
+    pub residuals: Vec<f64>,
+    pub vectors: Mat<f64>,
+    pub mass_vectors: Mat<f64>,
+}
+
+/// Refines the Ritz vectors `x` (n × r, M-normalised, converged but failing the residual),
+/// deflated against the `locked` modes and the run's accepted `found` = [X, MX]; returns those
+/// whose eigenvalue lies in [lower, upper) and whose true residual is within the tolerance
+/// (`window` = [lower, upper, tolerance]), with their Rayleigh quotients as eigenvalues.
 pub(super) fn refine_rejected(
     system: &SystemMatrices,
     factor: &ShiftedFactor<'_>,
     locked: &MBasis,
-    run: &mut LanczosRun,
+    found: [MatRef<'_, f64>; 2],
     x: Mat<f64>,
-    limits: &RunLimits,
-) {
+    window: [f64; 3],
+) -> RefinedModes {
     let n = system.size();
     let mut y = symmetric_matmat(&system.mass, x.as_ref());
     factor.solve_in_place(y.as_mut());
     let before = m_norms(&y, &symmetric_matmat(&system.mass, y.as_ref()));
+    let [found_vectors, found_mass_vectors] = found;
+    let [lower, upper, residual_tolerance] = window;
     for _pass in 0..2 {
         locked.orthogonalise(y.as_mut());
-        let c = tall_transpose_times(run.mass_vectors.as_ref(), y.as_ref());
-        tall_times_add(y.as_mut(), run.vectors.as_ref(), c.as_ref(), -1.0);
+        let c = tall_transpose_times(found_mass_vectors, y.as_ref());
+        tall_times_add(y.as_mut(), found_vectors, c.as_ref(), -1.0);
     }
     let my = symmetric_matmat(&system.mass, y.as_ref());
     let after = m_norms(&y, &my);
     let kept: Vec<usize> = (0..y.ncols())
         .filter(|&c| after[c] > KEPT_FRACTION * before[c])
         .collect();
+    let mut refined = RefinedModes {
+        values: Vec::new(),
+        residuals: Vec::new(),
+        vectors: Mat::zeros(n, 0),
+        mass_vectors: Mat::zeros(n, 0),
+    };
     if kept.is_empty() {
-        return;
+        return refined;
     }
     let kept_columns = |a: &Mat<f64>| Mat::from_fn(n, kept.len(), |i, c| a[(i, kept[c])]);
     let Some((q, mq, _)) = cholesky_qr2(kept_columns(&y).as_ref(), kept_columns(&my).as_ref())
     else {
-        return;
+        return refined;
     };
     let kq = symmetric_matmat(&system.stiffness, q.as_ref());
     let g = tall_transpose_times(q.as_ref(), kq.as_ref());
@@ -75,7 +94,7 @@ pub(super) fn refine_rejected(
     let (v, kv, mv) = (times_s(&q), times_s(&kq), times_s(&mq));
     let mut passed = Vec::new();
     for (c, &value) in values.iter().enumerate() {
-        if !(value >= limits.lower && value < limits.upper) {
+        if !(value >= lower && value < upper) {
             continue;
         }
         let (scale, residual) = super::relative_residual(
@@ -83,18 +102,19 @@ pub(super) fn refine_rejected(
             column(&mv, c),
             column(&kv, c),
             value,
-            limits.lower.abs(),
+            lower.abs(),
         );
-        if residual <= limits.residual_tolerance {
+        if residual <= residual_tolerance {
             passed.push((c, scale));
-            run.values.push(value);
-            run.residuals.push(residual);
+            refined.values.push(value);
+            refined.residuals.push(residual);
         }
     }
     let scaled =
         |a: &Mat<f64>| Mat::from_fn(n, passed.len(), |i, k| passed[k].1 * a[(i, passed[k].0)]);
-    run.vectors = faer::concat![[run.vectors, scaled(&v)]];
-    run.mass_vectors = faer::concat![[run.mass_vectors, scaled(&mv)]];
+    refined.vectors = scaled(&v);
+    refined.mass_vectors = scaled(&mv);
+    refined
 }
 
 /// The M-norm of each column of `y`, from `my` = M y.
@@ -143,15 +163,8 @@ mod tests {
         let factor = analysis.factor(1.0 + 5e-9).expect("regular shift");
         let mut locked = MBasis::with_capacity(n, 1);
         locked.push(unit(n, 1).as_ref(), unit(n, 1).as_ref());
-        let limits = RunLimits {
-            want: 2,
-            max_steps: 10,
-            block_size: 2,
-            ritz_tolerance: 1e-11,
-            residual_tolerance: 1e-8,
-            lower: -0.01,
-            upper: 100.0,
-        };
+        // [lower, upper, residual tolerance]
+        let window = [-0.01, 100.0, 1e-8];
         // Mode 2 with 1e-6 of the 1e8 mode (residual ≈ 1e2): it must come back clean. A copy
         // of locked mode 1 must not come back at all.
         let mut x = Mat::<f64>::zeros(n, 2);
@@ -159,15 +172,15 @@ mod tests {
         x[(7, 0)] = 1e-6;
         x[(1, 1)] = 1.0;
         x[(6, 1)] = 1e-9;
-        let mut run = LanczosRun {
-            values: Vec::new(),
-            vectors: Mat::zeros(n, 0),
-            mass_vectors: Mat::zeros(n, 0),
-            residuals: Vec::new(),
-            steps: 0,
-            pending: Vec::new(),
-        };
-        refine_rejected(&system, &factor, &locked, &mut run, x, &limits);
+        let none = Mat::<f64>::zeros(n, 0);
+        let run = refine_rejected(
+            &system,
+            &factor,
+            &locked,
+            [none.as_ref(), none.as_ref()],
+            x,
+            window,
+        );
         assert_eq!(run.values.len(), 1, "{:?}", run.values);
         assert!(
             (run.values[0] - values[2]).abs() < 1e-12,
