@@ -1,161 +1,33 @@
-//! The stability analysis of one operating point: real modes to f_extract, complex modes by
-//! projection (Abaqus-style), every mode in [f_min, f_max] reported with f, ξ and its energy
-//! shares ([`super::shares`]), and the verdict (unstable count, least ξ, corrugation
-//! wavelength v/f).
+//! The stability analysis of one operating point: real modes to f_extract (the basis,
+//! [`super::basis`]), complex modes by projection (Abaqus-style, [`super::complex_solve`]),
+//! every mode in [f_min, f_max] reported with f, ξ and its energy shares ([`super::shares`]),
+//! and the verdict (unstable count, least ξ, corrugation wavelength v/f). The report types are
+//! in [`super::report`] (re-exported here).
 
 use std::collections::BTreeMap;
 use std::time::Instant;
 
 use faer::sparse::SparseColMat;
 use faer::{c64, Mat};
-use serde::Serialize;
 
+use super::basis::{real_mode_basis, RealBasis, RealModeStats};
 use super::complex_solve::{ComplexSolver, ContactTerm, ReducedSystem};
-use super::config::{ComplexModeMethod, RealModeMethod, StabilityConfig};
+use super::config::{ComplexModeMethod, StabilityConfig};
 use super::contact::WheelContact;
-use super::coupling::{coupling_report, CouplingReport};
+use super::coupling::coupling_report;
 use super::model::{
-    build_stability_model, contact_points, contact_state, ContactPoints, NormalForceSource,
-    StabilityModel,
+    build_stability_model, contact_points, contact_state, ContactPoints, StabilityModel,
 };
 use super::operating_point::{OperatingPoint, WheelInput};
+pub use super::report::{ModeReport, ShareScope, Shares, SolveSummary, StabilityReport};
+use super::report::SynthesisSummary;
 use super::shares::{component_energies, component_mass_matrices, mode_report, share_groups};
-use super::substructured::{substructured_modes, SubstructureSummary, SubstructuredModel};
-use super::synthesis::{
-    contact_loads, synthesized_modes, SynthesisSummary, NODE_RESIDUAL_MODE_DEPTH,
-    RESIDUAL_MODE_DEPTH,
-};
+use super::substructured::SubstructuredModel;
 use crate::eigen::complex_modes::{damping_ratio, normalised};
-use crate::eigen::residual_modes::ResidualModes;
 use crate::eigen::sparse_ops::{matmat, symmetric_matmat};
-use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
+use crate::eigen::{project, Progress};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
-
-/// Energy shares of the four components (they sum to 1).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Shares {
-    /// Both wheels and the axle.
-    pub wheelset: f64,
-    /// The high rail.
-    pub high_rail: f64,
-    /// The low rail.
-    pub low_rail: f64,
-    /// All sleepers.
-    pub sleepers: f64,
-}
-
-/// One mode in the reporting band.
-#[derive(Debug, Clone, Serialize)]
-pub struct ModeReport {
-    /// f = Im λ / 2π (Hz).
-    pub frequency_hz: f64,
-    /// ξ = −2 Re λ / |Im λ|.
-    pub damping_ratio: f64,
-    /// ξ below the threshold (−1e−6).
-    pub unstable: bool,
-    /// Energy shares (every mode of a [`ShareScope::AllModes`] report; the unstable and the
-    /// least-damped modes of a [`ShareScope::UnstableAndLeastDamped`] one).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub shares: Option<Shares>,
-    /// Finer shares: high wheel, low wheel, axle, high rail, low rail, sleepers (empty when
-    /// `shares` is None).
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    pub component_shares: BTreeMap<String, f64>,
-    /// Corrugation wavelength v/f (m).
-    pub wavelength_m: f64,
-    /// Eigenvalue λ = (re, im) (1/s).
-    pub eigenvalue: [f64; 2],
-}
-
-/// Model size and solver statistics.
-#[derive(Debug, Clone, Serialize)]
-pub struct SolveSummary {
-    /// Nodes.
-    pub nodes: usize,
-    /// Hexahedra.
-    pub hexahedra: usize,
-    /// Beams.
-    pub beams: usize,
-    /// Free DOFs.
-    pub dof: usize,
-    /// Real modes kept (all below f_extract).
-    pub real_modes: usize,
-    /// Residual modes beside them: the static flexibility of the truncated modes at the
-    /// contacts (unit loads in x, y, z at the wheel and rail contact points, and at every DOF
-    /// of the nodes the contacts are tied to).
-    pub residual_modes: usize,
-    /// Modes the Sturm count found in the interval.
-    pub sturm_count: usize,
-    /// Largest real-mode residual.
-    pub worst_residual: f64,
-    /// Shifts of the Lanczos extraction.
-    pub shifts: usize,
-    /// Worst relative residual of the complex (companion) solve.
-    pub complex_residual: f64,
-    /// How the complex modes were found: the low-rank update of the friction-free companion
-    /// (its Aberth sweeps and deflated poles) or a dense solve (and why).
-    pub complex_solver: String,
-    /// How the real modes were found: "component_synthesis" or "lanczos".
-    pub real_mode_method: RealModeMethod,
-    /// The component mode synthesis, when used.
-    pub synthesis: Option<SynthesisSummary>,
-    /// The track's substructuring, when used.
-    pub substructures: Option<SubstructureSummary>,
-    /// Wall-clock seconds: build, assembly, real modes, complex modes.
-    pub seconds: BTreeMap<String, f64>,
-}
-
-/// The report of one stability analysis (JSON keys are a contract: DESIGN.md §7).
-#[derive(Debug, Clone, Serialize)]
-pub struct StabilityReport {
-    /// Modes in [f_min, f_max], by frequency.
-    pub modes: Vec<ModeReport>,
-    /// Number of unstable modes in the band.
-    pub n_unstable: usize,
-    /// Least ξ in the band.
-    pub min_damping_ratio: f64,
-    /// Frequency of the least-damped mode (Hz).
-    pub frequency_at_min_hz: f64,
-    /// v / f at the least-damped mode (m).
-    pub wavelength_at_min_m: f64,
-    /// Low-rail share of the least-damped mode.
-    pub low_rail_share_at_min: f64,
-    /// High-rail share of the least-damped mode.
-    pub high_rail_share_at_min: f64,
-    /// The two contacts (high, low) as linearised.
-    pub contacts: [WheelContact; 2],
-    /// Where the normal forces came from.
-    pub normal_force_source: NormalForceSource,
-    /// Lateral/vertical offsets (m) between the meshed wheel and rail contact points.
-    pub contact_point_gaps_m: [[f64; 2]; 2],
-    /// The operating point.
-    pub operating_point: OperatingPoint,
-    /// The configuration (parameters and solver settings).
-    pub config: StabilityConfig,
-    /// Model size and solver statistics.
-    pub solve: SolveSummary,
-    /// Where the solver is not sure.
-    pub warnings: Vec<String>,
-    /// The coupling diagnostic of the least-damped mode at both contacts
-    /// ([`super::coupling`]); `None` when the band holds no mode.
-    pub coupling: Option<CouplingReport>,
-    /// Complex mode shapes (over the equations) of the unstable modes, by index into `modes`;
-    /// not serialised (see [`crate::stability::vtk`]).
-    #[serde(skip)]
-    pub unstable_shapes: Vec<(usize, Vec<c64>)>,
-}
-
-/// Which modes of a report carry energy shares (and so need their eigenvectors).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ShareScope {
-    /// Every mode in the band: the stability report of the CLI and the library route of `run`.
-    AllModes,
-    /// The unstable modes and the least-damped one: what the FMU's outputs and a sweep's rows
-    /// carry. A low-rank re-analysis then needs the eigenvectors of those modes only, and the
-    /// report holds no physical mode shapes (`unstable_shapes` is empty).
-    UnstableAndLeastDamped,
-}
 
 /// Analyses `op` under `config`; `progress` hears the real-mode extraction.
 pub fn analyse(
@@ -201,26 +73,6 @@ pub struct PreparedAnalysis {
     complex: ComplexSolver,
 }
 
-/// The real-mode solve's figures for [`SolveSummary`].
-#[derive(Debug, Clone, Copy)]
-struct RealModeStats {
-    modes: usize,
-    sturm_count: usize,
-    worst_residual: f64,
-    shifts: usize,
-}
-
-impl RealModeStats {
-    fn of(real: &RealModes) -> RealModeStats {
-        RealModeStats {
-            modes: real.len(),
-            sturm_count: real.sturm.expected,
-            worst_residual: real.residuals.iter().copied().fold(0.0, f64::max),
-            shifts: real.shifts.len(),
-        }
-    }
-}
-
 impl PreparedAnalysis {
     /// Builds the model of `op` (its contact angles and normal forces), extracts and projects
     /// the real modes.
@@ -237,58 +89,17 @@ impl PreparedAnalysis {
         let system = built.model.assemble().map_err(|e| e.to_string())?;
         seconds.insert("assembly".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let mut substructured = None;
-        let (real, residual, synthesis) = match config.solver.real_modes {
-            RealModeMethod::ComponentSynthesis => {
-                let (real, residual, summary) =
-                    synthesized_modes(&built, &system, config, progress)?;
-                (real, residual, Some(summary))
-            }
-            RealModeMethod::Substructured => {
-                let (model, real, residual) =
-                    substructured_modes(&built, &system, config, progress)?;
-                substructured = Some(Box::new(model));
-                (real, residual, None)
-            }
-            RealModeMethod::Lanczos => {
-                let settings = RealModeSettings {
-                    max_frequency_hz: config.solver.f_extract_hz,
-                    ..config.solver.lanczos.clone()
-                };
-                let real = real_modes_with_progress(&system, &settings, progress)
-                    .map_err(|e| e.to_string())?;
-                let omega = 2.0 * std::f64::consts::PI * config.solver.f_extract_hz;
-                // Near-static (1 % of f_extract), below the wheelset's rigid-body modes.
-                let residual = ResidualModes::from_system(
-                    &system,
-                    &real.shapes,
-                    &contact_loads(
-                        &built,
-                        &system,
-                        RESIDUAL_MODE_DEPTH,
-                        NODE_RESIDUAL_MODE_DEPTH,
-                    ),
-                    -1e-4 * omega * omega,
-                )
-                .map_err(|e| format!("residual modes: {e}"))?;
-                (real, residual, None)
-            }
-        };
-        let real_mode_warnings = real_mode_warnings(&real, config);
+        let RealBasis {
+            basis,
+            residual_modes,
+            stats: real_stats,
+            substructured,
+            synthesis,
+            warnings: real_mode_warnings,
+        } = real_mode_basis(&built, &system, config, progress)?;
         seconds.insert("real_modes".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let (modes, residual_modes) = (real.len(), residual.len());
         let basis_system = substructured.as_ref().map_or(&system, |s| &s.reduced);
-        let basis = Mat::<f64>::from_fn(basis_system.size(), modes + residual_modes, |i, k| {
-            if k < modes {
-                real.shapes[(i, k)]
-            } else {
-                residual.shapes[(i, k - modes)]
-            }
-        });
-        // The shapes live on in `basis` only.
-        let real_stats = RealModeStats::of(&real);
-        drop((real, residual));
         let phi = &basis;
         // The substructured model's K and M have dense blocks, which make the column-by-column
         // product memory-bound (5 min at 1e6 DOF): its products with Φ take the blocked
@@ -658,37 +469,6 @@ impl PreparedAnalysis {
         &self.built
     }
 }
-
-/// What a user should know about the real modes: a synthesis that found fewer modes below
-/// f_extract than the inertia count (the missing ones sit just below f_extract, above the
-/// reporting band), or modes whose residual exceeds the Lanczos acceptance bound.
-fn real_mode_warnings(real: &RealModes, config: &StabilityConfig) -> Vec<String> {
-    let mut warnings = Vec::new();
-    let sturm = &real.sturm;
-    if sturm.found != sturm.expected {
-        warnings.push(format!(
-            "the real-mode basis holds {} of the {} modes below f_extract = {} Hz (inertia count); the missing ones lie just below f_extract: raise solver.component_cutoff_factor or use solver.real_modes = \"lanczos\"",
-            sturm.found, sturm.expected, config.solver.f_extract_hz
-        ));
-    }
-    let band_top = config.solver.f_max_hz;
-    let worst_in_band = real
-        .frequencies_hz()
-        .iter()
-        .zip(&real.residuals)
-        .filter(|(f, _)| **f <= band_top)
-        .map(|(_, r)| *r)
-        .fold(0.0, f64::max);
-    if worst_in_band > SYNTHESIS_RESIDUAL_WARNING {
-        warnings.push(format!(
-            "a real mode below f_max has the residual {worst_in_band:.1e} (above {SYNTHESIS_RESIDUAL_WARNING:.0e}): raise solver.component_cutoff_factor"
-        ));
-    }
-    warnings
-}
-
-/// Residual of a real mode in the reporting band above which the report warns.
-const SYNTHESIS_RESIDUAL_WARNING: f64 = 1e-3;
 
 /// The basis row of each equation of the assembled model: the equation itself, or its row in
 /// the substructured model (where only the kept equations have one).

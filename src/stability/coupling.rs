@@ -25,54 +25,16 @@
 //! contact that would bring c to the nearest window edge is its linear extrapolation.
 
 use faer::c64;
-use serde::Serialize;
 
-use super::analysis::ModeReport;
 use super::contact::WheelContact;
 use super::model::{contact_points, StabilityModel};
+use super::report::ModeReport;
+pub use super::report::{ContactCoupling, CouplingReport};
 use crate::fe::point::{AttachmentPoint, DofCombination};
 use crate::wheelset::Side;
 
 /// Half the spacing of the tread points c is sampled at for dc/da (m).
 pub const TREAD_STEP_M: f64 = 0.005;
-
-/// The coupling diagnostic of one contact (JSON keys `c`, `window_min`, `window_max`,
-/// `inside`: DESIGN.md §7; the others are extras).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ContactCoupling {
-    /// c = Re[(−u_z)/(−f u_y)] at the wheel's contact point: motion into the rail over axial
-    /// motion toward the track centre (the flange side).
-    pub c: f64,
-    /// Lower edge of the instability window (tan of the smaller of δ and δ − σβ).
-    pub window_min: f64,
-    /// Upper edge of the window (below `window_min` when the window wraps through ±∞).
-    pub window_max: f64,
-    /// c lies inside the window: the two-mode reduction allows flutter of this mode.
-    pub inside: bool,
-    /// Im[(−u_z)/(−f u_y)] (0 for a standing mode shape); `None` when only c is known.
-    pub c_imaginary: Option<f64>,
-    /// The same ratio for the relative displacement wheel − rail at the contact.
-    pub relative_c: Option<f64>,
-    /// dc/da along the tread, a toward the field side (1/m).
-    pub dc_da_per_m: Option<f64>,
-    /// The axial shift of the contact toward the field side (m; negative: toward the flange)
-    /// that brings c to the nearest window edge, linearised with `dc_da_per_m` (equivalently
-    /// the web hinge shifted the other way).
-    pub shift_to_edge_m: Option<f64>,
-}
-
-/// The coupling diagnostic of the least-damped mode (JSON `coupling`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct CouplingReport {
-    /// The high wheel's contact.
-    pub high: ContactCoupling,
-    /// The low wheel's contact.
-    pub low: ContactCoupling,
-    /// Frequency of the mode the diagnostic is of (Hz).
-    pub frequency_hz: f64,
-    /// Its damping ratio ξ.
-    pub damping_ratio: f64,
-}
 
 /// The friction angle β = atan(s μ cos α) (rad) of saturation `saturation`, friction
 /// coefficient `mu` and traction angle α.

@@ -6,6 +6,7 @@
 //! residual modes, [`complex_solve`], verdict; energy shares in [`shares`]).
 
 pub mod analysis;
+mod basis;
 pub mod complex_solve;
 pub mod config;
 pub mod contact;
@@ -16,13 +17,15 @@ pub mod model_size;
 pub mod operating_point;
 pub mod placement;
 pub mod plot;
+pub mod report;
 pub mod shares;
 pub mod substructured;
 pub mod synthesis;
 pub mod track_substructures;
 pub mod vtk;
 
-pub use analysis::{analyse, ModeReport, PreparedAnalysis, ShareScope, Shares, StabilityReport};
+pub use analysis::{analyse, PreparedAnalysis};
 pub use config::{Fidelity, StabilityConfig};
 pub use curving_point::{curve_operating_point, operating_point_from_report};
 pub use operating_point::{OperatingPoint, WheelInput};
+pub use report::{ModeReport, ShareScope, Shares, SolveSummary, StabilityReport};

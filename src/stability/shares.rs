@@ -9,9 +9,9 @@ use std::collections::BTreeMap;
 
 use faer::{c64, Mat};
 
-use super::analysis::{ModeReport, Shares};
 use super::complex_solve::BandMode;
 use super::model::StabilityModel;
+use super::report::{ModeReport, Shares};
 use crate::fe::SystemMatrices;
 use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
 

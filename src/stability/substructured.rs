@@ -21,10 +21,10 @@ use std::time::Instant;
 
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{c64, Mat, MatRef};
-use serde::Serialize;
 
 use super::config::StabilityConfig;
 use super::model::StabilityModel;
+pub use super::report::SubstructureSummary;
 use super::shares::{component_mass_matrices, share_groups};
 use super::synthesis::{
     contact_loads, wheelset_equations, NODE_RESIDUAL_MODE_DEPTH, RESIDUAL_MODE_DEPTH,
@@ -52,29 +52,6 @@ const REMAINDER_GROUP: usize = 4;
 
 /// A row in no share group for [`component_mass_matrices`].
 const NO_GROUP: usize = usize::MAX;
-
-/// What the substructuring did, for the report.
-#[derive(Debug, Clone, Serialize)]
-pub struct SubstructureSummary {
-    /// Substructures of the track.
-    pub substructures: usize,
-    /// Of them, how many re-used an identical one's reduction.
-    pub reused: usize,
-    /// Track equations kept whole (cuts and contacts).
-    pub kept_track_equations: usize,
-    /// Fixed-interface modes, all substructures.
-    pub fixed_interface_modes: usize,
-    /// Residual vectors of the interface loads, all substructures.
-    pub residual_vectors: usize,
-    /// Equations of the reduced model (wheelset + the track's reduced coordinates).
-    pub reduced_equations: usize,
-    /// Nonzeros of the reduced model's LDLᵀ factor.
-    pub reduced_factor_nonzeros: usize,
-    /// Seconds: substructure modes, constraint modes and residual vectors, reduced matrices,
-    /// the reduced model's assembly, its Lanczos, the whole model's Sturm count, the residual
-    /// modes.
-    pub seconds: BTreeMap<String, f64>,
-}
 
 /// The wheelset–track model on the wheelset's equations and the track's reduced coordinates.
 #[derive(Debug)]

@@ -15,6 +15,7 @@ use faer::Mat;
 
 use super::config::StabilityConfig;
 use super::model::StabilityModel;
+pub use super::report::{ComponentSummary, SynthesisSummary};
 use crate::eigen::residual_modes::{residual_vectors, ResidualLoad, ResidualModes};
 use crate::eigen::synthesis::{
     coupling_across, sub_system, synthesize_with_residual_modes, ComponentBasis,
@@ -27,16 +28,6 @@ use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
 /// Krylov blocks of residual vectors per contact load: the static flexibility and three
 /// dynamic corrections (docs/numerics.md: one block left 4e−4 in ξ, four leave 6e−7).
 const RESIDUAL_DEPTH: usize = 4;
-
-/// What the synthesis did, for the report.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct SynthesisSummary {
-    /// Per component ("wheelset", "track"): equations, modes kept, residual vectors, whether
-    /// the modes came from the cache, seconds.
-    pub components: Vec<ComponentSummary>,
-    /// Size of the Rayleigh–Ritz problem.
-    pub ritz_size: usize,
-}
 
 /// Krylov blocks of the coupled residual modes (of the Ritz vectors above f_extract) per
 /// contact load.
@@ -52,23 +43,6 @@ const NODE_RESIDUAL_DEPTH: usize = 2;
 /// the static flexibility, which makes a contact point moved within its nodes exact at zero
 /// frequency.
 pub const NODE_RESIDUAL_MODE_DEPTH: usize = 1;
-
-/// One component of the synthesis.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct ComponentSummary {
-    /// "wheelset" or "track".
-    pub name: String,
-    /// Equations of the component.
-    pub equations: usize,
-    /// Component modes kept (to cutoff).
-    pub modes: usize,
-    /// Residual vectors added.
-    pub residual_vectors: usize,
-    /// Modes read from the verified cache.
-    pub from_cache: bool,
-    /// Seconds for the component's modes.
-    pub seconds: f64,
-}
 
 /// The coupled model's real modes to `config.solver.f_extract_hz` by synthesis, and the
 /// residual modes of the contact loads; `system` is the assembled coupled model of `built`.
