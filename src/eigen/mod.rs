@@ -9,6 +9,7 @@ pub mod craig_bampton;
 pub mod dense;
 pub mod dense_ops;
 pub mod factor;
+pub mod friction_free;
 pub mod low_rank_update;
 pub mod matrix_market;
 pub mod mode_cache;
