@@ -201,8 +201,8 @@ impl Companion {
 
 /// Companion order from which the dense solve goes through faer's blocked complex Schur form
 /// ([`real_eigen_by_complex_schur`], 2.5× faster at order 1 200, 3.5× at 3 606) instead of
-/// nalgebra's real one ([`real_eigen`]), which keeps the models of the tests and the default
-/// run (orders up to ≈ 850) on the solve their reference numbers were made with.
+/// nalgebra's real one ([`real_eigen`]); below it, the models of the tests and the default
+/// run (orders up to ≈ 850) keep the real Schur solve, for which their reference values hold.
 pub const COMPLEX_SCHUR_FROM_ORDER: usize = 1000;
 
 /// Dense matrices of the companion order held at once by the solve (A, its Schur form and
@@ -291,8 +291,8 @@ pub fn oscillatory_mode(lambda: c64, coordinates: Vec<c64>) -> ComplexMode {
 
 /// Self-check of the dense solve: returns the worst relative residual ‖A z − λ z‖/(‖A‖‖z‖)
 /// (reported with the modes, and flagged by callers above 1e−8); a residual above 1e−4 means
-/// the solve failed and is an error. Measured: 2e−11 on the 2.4 m test model, 1.2e−8 at 6 m,
-/// 2.2e−6 at 12 m, the last on an exactly repeated undamped pair (a wheel's n-diameter
+/// the solve failed and is an error. A sound solve leaves 2e−11 on the 2.4 m test model,
+/// 1.2e−8 at 6 m and 2.2e−6 at 12 m, the last on an exactly repeated undamped pair (a wheel's n-diameter
 /// sin/cos modes, λ ≈ 2643i) whose eigenvector the back substitution cannot pin down; the
 /// eigenvalue itself is unaffected.
 fn check_eigenpairs(a: MatRef<'_, f64>, s: &[c64], u: &[Vec<c64>]) -> Result<f64, EigenError> {

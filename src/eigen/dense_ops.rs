@@ -49,9 +49,9 @@ pub fn generalized_symmetric(
 }
 
 /// Eigenvalues (ascending) and orthonormal eigenvectors of a dense symmetric matrix, by
-/// nalgebra's implicit symmetric QR (Golub & Van Loan §8.3). faer 0.24.4's
-/// `self_adjoint_eigen` returned eigenpairs with O(1) residuals on FE pencils of ~1 500 DOF
-/// (see docs/numerics.md), so it is not used.
+/// nalgebra's implicit symmetric QR (Golub & Van Loan §8.3), not faer's `self_adjoint_eigen`,
+/// whose eigenpairs (faer 0.24) have O(1) residuals on FE pencils of ~1 500 DOF
+/// (docs/numerics.md).
 pub fn symmetric_eigen(a: nalgebra::DMatrix<f64>) -> (Vec<f64>, nalgebra::DMatrix<f64>) {
     let n = a.nrows();
     let eig = a.symmetric_eigen();

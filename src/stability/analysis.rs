@@ -19,8 +19,8 @@ use super::model::{
     build_stability_model, contact_points, contact_state, ContactPoints, StabilityModel,
 };
 use super::operating_point::{OperatingPoint, WheelInput};
-pub use super::report::{ModeReport, ShareScope, Shares, SolveSummary, StabilityReport};
 use super::report::SynthesisSummary;
+pub use super::report::{ModeReport, ShareScope, Shares, SolveSummary, StabilityReport};
 use super::shares::{component_energies, component_mass_matrices, mode_report, share_groups};
 use super::substructured::SubstructuredModel;
 use crate::eigen::complex_modes::{damping_ratio, normalised};
@@ -104,8 +104,9 @@ impl PreparedAnalysis {
         // The substructured model's K and M have dense blocks, which make the column-by-column
         // product memory-bound (5 min at 1e6 DOF): its products with Φ take the blocked
         // gather form, which reads each entry once per block of columns. The assembled
-        // model keeps the column products its verification was measured with (the complex
-        // residual of the ill-conditioned 84.5 Hz cluster moves with their round-off).
+        // model's products stay column by column: the complex residual of the ill-conditioned
+        // 84.5 Hz cluster depends on their round-off, and the tests' reference values are for
+        // this order of summation.
         let times_phi = |a: &SparseColMat<usize, f64>| match &substructured {
             Some(_) => symmetric_matmat(a, phi.as_ref()),
             None => matmat(a, phi),

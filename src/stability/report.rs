@@ -77,7 +77,7 @@ pub struct SolveSummary {
     /// How the complex modes were found: the low-rank update of the friction-free companion
     /// (its Aberth sweeps and deflated poles) or a dense solve (and why).
     pub complex_solver: String,
-    /// How the real modes were found: "component_synthesis" or "lanczos".
+    /// How the real modes were found: "component_synthesis", "lanczos" or "substructured".
     pub real_mode_method: RealModeMethod,
     /// The component mode synthesis, when used.
     pub synthesis: Option<SynthesisSummary>,
