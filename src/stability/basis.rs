@@ -78,8 +78,8 @@ pub(super) fn real_mode_basis(
     let warnings = real_mode_warnings(&real, config);
     let (modes, residual_modes) = (real.len(), residual.len());
     let basis_system = substructured
-        .as_ref()
-        .map_or(system, |s: &Box<SubstructuredModel>| &s.reduced);
+        .as_deref()
+        .map_or(system, |s: &SubstructuredModel| &s.reduced);
     let basis = Mat::<f64>::from_fn(basis_system.size(), modes + residual_modes, |i, k| {
         if k < modes {
             real.shapes[(i, k)]
