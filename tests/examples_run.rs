@@ -1,17 +1,20 @@
 //! Every study example runs in its `--quick` mode and writes its outputs.
 //!
 //! The examples are not rebuilt here (cargo holds its lock while tests run): the test runs
-//! the binaries that `cargo test` builds next to the crate's own binary (target/<profile>/
-//! examples/), which a `cargo test` without target filters always does first.
+//! the binaries that `cargo test` builds for this package (target/<profile>/examples/, beside
+//! the deps/ folder of this test executable), which a `cargo test` without target filters
+//! always does first.
 
 use std::path::PathBuf;
 use std::process::Command;
 
 fn example(name: &str) -> PathBuf {
-    let bin = PathBuf::from(env!("CARGO_BIN_EXE_corrugation"));
-    let path = bin
+    // This test executable is target/<profile>/deps/examples_run-<hash>.
+    let test_exe = std::env::current_exe().expect("the test executable");
+    let path = test_exe
         .parent()
-        .expect("the binary's folder")
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>/")
         .join("examples")
         .join(format!("{name}{}", std::env::consts::EXE_SUFFIX));
     assert!(

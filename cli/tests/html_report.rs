@@ -7,6 +7,7 @@
 //! The key numbers of the JSON report must be in the DOM, and screenshots of the 3-D canvas
 //! and of each plot alone (`#only=ID`) must not be blank (pixel statistics of the PNG).
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::{Path, PathBuf};

@@ -1,6 +1,7 @@
 //! `corrugation stability`: bad input exits 2 with one line before any solve; a small
 //! configuration runs end to end with the JSON contract keys (DESIGN.md §7).
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::process::Command;

@@ -2,6 +2,7 @@
 //! hand calculations, a published Nadal value and the paper's curve, and their columns in
 //! `sweep --from-curve`.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use corrugation_vehicle::creep::{CreepForce, Creepage};

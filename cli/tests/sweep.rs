@@ -2,6 +2,7 @@
 //! Cartesian order, resume after an interruption (byte-identical CSV), friction-only points on
 //! one model, the curving front end, and bad input (exit 2, one line).
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::{Path, PathBuf};

@@ -2,6 +2,7 @@
 //! the rest analysed, exit status 1), the risk ranking, resume after a partial CSV (same
 //! bytes), a fingerprint mismatch and bad files (exit 2, one line, nothing written).
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::{Path, PathBuf};

@@ -13,7 +13,7 @@ use corrugation::fmi::archive::{write_zip, TempDir};
 use corrugation::fmi::Value;
 
 fn workspace_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 /// Compiles the C FMU into `dir`, returns the .fmu.

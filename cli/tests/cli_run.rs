@@ -4,6 +4,7 @@
 //! anywhere exits 2 with one line. The FMU route is compared with the in-process route in
 //! fmu/tests/run.rs, where cargo builds the FMU's cdylib for the test.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::PathBuf;

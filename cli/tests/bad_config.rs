@@ -139,7 +139,7 @@ fn the_memory_limit_flag_refuses_a_model_that_needs_more() {
         }
         let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
             .args(&args)
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
             .output()
             .expect("run corrugation");
         let stderr = String::from_utf8_lossy(&out.stderr);
