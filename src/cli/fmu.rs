@@ -3,7 +3,6 @@
 //! `VehicleCurving.fmu` (see [`crate::fmi::package`]).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 use clap::Args;
 
@@ -25,10 +24,10 @@ VehicleCurving.fmu (binaries/linux64/VehicleCurving.so). Each written archive is
 an FMI host would (extraction, model description, all 34 FMI functions) before the command
 succeeds.
 
-Without --so / --curving-so, the libraries next to this executable are used (target/release/
-for `cargo run --release`); if one is missing and this executable belongs to a build of the
-corrugation workspace, `cargo build --release -p corrugation-fmu -p corrugation-fmu-curving`
-runs first (said on stderr).
+Without --so / --curving-so, the libraries are taken from beside this executable or from its
+deps/ folder, the newer when both exist: `cargo build --release` (or `cargo run --release`) at
+the workspace root builds them with the command line into target/release/deps/. Cargo is
+never run by this command: a missing library is an error naming the command that builds it.
 
 Use the FMU from Python with fmpy (pip install fmpy):
   from fmpy import simulate_fmu
@@ -44,8 +43,8 @@ Examples:
 /// Arguments of `corrugation fmu` (see [`LONG_ABOUT`]).
 #[derive(Args, Debug)]
 pub struct FmuArgs {
-    /// The corrugation-fmu shared library to package [default: libcorrugation_fmu.so next to
-    /// this executable, built with cargo if missing].
+    /// The corrugation-fmu shared library to package [default: libcorrugation_fmu.so beside
+    /// this executable or in its deps/ folder].
     #[arg(long, value_name = "PATH")]
     so: Option<PathBuf>,
     /// Where to write the FMU [default: target/fmu/WheelsetTrackStability.fmu in the
@@ -53,7 +52,7 @@ pub struct FmuArgs {
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
     /// The corrugation-fmu-curving shared library to package as VehicleCurving.fmu [default:
-    /// libcorrugation_fmu_curving.so next to this executable, built with cargo if missing].
+    /// libcorrugation_fmu_curving.so beside this executable or in its deps/ folder].
     #[arg(long, value_name = "PATH")]
     curving_so: Option<PathBuf>,
     /// Where to write the curving FMU [default: target/fmu/VehicleCurving.fmu in the
@@ -71,17 +70,17 @@ pub const FMU_FILE_NAME: &str = "WheelsetTrackStability.fmu";
 /// The curving FMU's file name.
 pub const CURVING_FMU_FILE_NAME: &str = "VehicleCurving.fmu";
 
-/// A cargo package of the workspace that builds an FMU cdylib: (package, library target
-/// name, file name of the cdylib).
-type CdylibPackage = (&'static str, &'static str, &'static str);
+/// An FMU cdylib of the workspace: (cargo package that builds it, file name of the cdylib, the
+/// option that names it explicitly).
+type Cdylib = (&'static str, &'static str, &'static str);
 
 /// The stability FMU's cdylib.
-const STABILITY_PACKAGE: CdylibPackage = ("corrugation-fmu", "corrugation_fmu", CDYLIB_FILE_NAME);
+const STABILITY_CDYLIB: Cdylib = ("corrugation-fmu", CDYLIB_FILE_NAME, "--so");
 /// The curving FMU's cdylib.
-const CURVING_PACKAGE: CdylibPackage = (
+const CURVING_CDYLIB: Cdylib = (
     "corrugation-fmu-curving",
-    "corrugation_fmu_curving",
     CURVING_CDYLIB_FILE_NAME,
+    "--curving-so",
 );
 
 /// The root of the corrugation workspace above `start` (a directory whose Cargo.toml has a
@@ -95,67 +94,6 @@ pub fn workspace_root_above(start: &Path) -> Option<PathBuf> {
     })
 }
 
-/// Runs `cargo build --release -p corrugation-fmu` in `root` and returns the cdylib cargo
-/// reports (its progress goes to stderr; stdout stays clean for --json). Cargo rebuilds it
-/// only when its sources changed, so this is also the freshness check.
-pub fn build_cdylib(root: &Path) -> Result<PathBuf, CliError> {
-    Ok(build_packages(root, &[STABILITY_PACKAGE])?.remove(0))
-}
-
-/// As [`build_cdylib`] for both FMUs in one cargo run: (stability, curving) cdylibs.
-pub fn build_cdylibs(root: &Path) -> Result<(PathBuf, PathBuf), CliError> {
-    let mut built = build_packages(root, &[STABILITY_PACKAGE, CURVING_PACKAGE])?;
-    let curving = built.remove(1);
-    Ok((built.remove(0), curving))
-}
-
-/// Builds the cdylibs of `packages` with one `cargo build --release` and returns them in order.
-fn build_packages(root: &Path, packages: &[CdylibPackage]) -> Result<Vec<PathBuf>, CliError> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut args = vec!["build", "--release"];
-    for (package, _, _) in packages {
-        args.extend(["-p", package]);
-    }
-    let shown = format!("cargo {}", args.join(" "));
-    eprintln!(
-        "running `{shown}` in {} (a no-op when it is up to date)",
-        root.display()
-    );
-    let output = Command::new(&cargo)
-        .args(&args)
-        .arg("--message-format=json-render-diagnostics")
-        .current_dir(root)
-        .stdin(Stdio::null())
-        .stderr(Stdio::inherit())
-        .output()
-        .map_err(|e| CliError(format!("cannot run cargo ({e}); pass --so PATH")))?;
-    if !output.status.success() {
-        return Err(CliError(format!("{shown} failed ({})", output.status)));
-    }
-    let messages: Vec<serde_json::Value> = String::from_utf8_lossy(&output.stdout)
-        .lines()
-        .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
-        .collect();
-    packages
-        .iter()
-        .map(|(package, target, file)| {
-            messages
-                .iter()
-                .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == *target)
-                .flat_map(|m| {
-                    m["filenames"]
-                        .as_array()
-                        .cloned()
-                        .unwrap_or_default()
-                        .into_iter()
-                        .filter_map(|f| f.as_str().map(PathBuf::from))
-                })
-                .find(|f| f.file_name().is_some_and(|n| n == *file))
-                .ok_or_else(|| CliError(format!("cargo built {package} but reported no {file}")))
-        })
-        .collect()
-}
-
 /// The directory of this executable and the corrugation workspace above it, if any.
 pub fn exe_context() -> (Option<PathBuf>, Option<PathBuf>) {
     let exe_dir = std::env::current_exe()
@@ -165,15 +103,35 @@ pub fn exe_context() -> (Option<PathBuf>, Option<PathBuf>) {
     (exe_dir, root)
 }
 
+/// Where a cdylib named `file` is looked for, in order: beside this executable (`exe_dir`:
+/// target/release/ after `cargo build --release --workspace`, which copies the libraries
+/// there, or wherever the binary and the libraries were installed together), then its
+/// `deps/` folder (target/release/deps/, where `cargo run --release` and `cargo build
+/// --release` of the command line leave them: the FMU packages are dependencies of the
+/// corrugation-cli package, and cargo copies a dependency's cdylib no further).
+pub fn cdylib_candidates(exe_dir: &Path, file: &str) -> [PathBuf; 2] {
+    [exe_dir.join(file), exe_dir.join("deps").join(file)]
+}
+
+/// The command that builds the FMU libraries for the executable in `exe_dir`: `cargo build
+/// --release` at the workspace root (plain `cargo build` for a target/debug/ executable).
+pub fn build_command(exe_dir: Option<&Path>) -> &'static str {
+    if exe_dir
+        .and_then(Path::file_name)
+        .is_some_and(|n| n == "debug")
+    {
+        "cargo build"
+    } else {
+        "cargo build --release"
+    }
+}
+
 /// The corrugation-fmu cdylib to package: `so` when given (it must exist), else
-/// libcorrugation_fmu.so beside this executable (`exe_dir`), else built with
-/// `cargo build --release -p corrugation-fmu` in the workspace `root` (said on stderr).
-pub fn locate_cdylib(
-    so: Option<&Path>,
-    exe_dir: Option<&Path>,
-    root: Option<&Path>,
-) -> Result<PathBuf, CliError> {
-    locate(so, "--so", STABILITY_PACKAGE, exe_dir, root)
+/// libcorrugation_fmu.so from [`cdylib_candidates`] of this executable's directory
+/// (`exe_dir`), the newer of the two when both exist. Cargo is never called: a missing library
+/// is a one-line error naming the command that builds it.
+pub fn locate_cdylib(so: Option<&Path>, exe_dir: Option<&Path>) -> Result<PathBuf, CliError> {
+    locate(so, STABILITY_CDYLIB, exe_dir)
 }
 
 /// As [`locate_cdylib`] for the curving FMU's cdylib (libcorrugation_fmu_curving.so,
@@ -181,34 +139,42 @@ pub fn locate_cdylib(
 pub fn locate_curving_cdylib(
     so: Option<&Path>,
     exe_dir: Option<&Path>,
-    root: Option<&Path>,
 ) -> Result<PathBuf, CliError> {
-    locate(so, "--curving-so", CURVING_PACKAGE, exe_dir, root)
+    locate(so, CURVING_CDYLIB, exe_dir)
 }
 
-fn locate(
-    so: Option<&Path>,
-    option: &str,
-    package: CdylibPackage,
-    exe_dir: Option<&Path>,
-    root: Option<&Path>,
-) -> Result<PathBuf, CliError> {
-    let file = package.2;
-    match so {
-        Some(so) if so.is_file() => Ok(so.to_path_buf()),
-        Some(so) => Err(CliError(format!("{option} {}: no such file", so.display()))),
-        None => {
-            let beside = exe_dir.map(|d| d.join(file));
-            match (beside, root) {
-                (Some(so), _) if so.is_file() => Ok(so),
-                (_, Some(root)) => Ok(build_packages(root, &[package])?.remove(0)),
-                (beside, None) => Err(CliError(format!(
-                    "{} not found and no corrugation workspace above this executable: pass {option} PATH",
-                    beside.map_or(file.into(), |p| p.display().to_string())
-                ))),
-            }
-        }
+/// The newer of the existing candidates: a fresh `cargo run` rebuilds only deps/, so the copy
+/// beside the executable may be older; after `cargo build --workspace` the two are one file
+/// (a hard link) and the first is taken.
+fn locate(so: Option<&Path>, cdylib: Cdylib, exe_dir: Option<&Path>) -> Result<PathBuf, CliError> {
+    let (package, file, option) = cdylib;
+    if let Some(so) = so {
+        return if so.is_file() {
+            Ok(so.to_path_buf())
+        } else {
+            Err(CliError(format!("{option} {}: no such file", so.display())))
+        };
     }
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let found = exe_dir
+        .map(|dir| cdylib_candidates(dir, file))
+        .into_iter()
+        .flatten()
+        .filter(|p| p.is_file())
+        .fold(None::<PathBuf>, |best, p| match best {
+            Some(b) if modified(&p) <= modified(&b) => Some(b),
+            _ => Some(p),
+        });
+    found.ok_or_else(|| {
+        let build = build_command(exe_dir);
+        let place = exe_dir.map_or("beside this executable".to_string(), |d| {
+            format!("in {} or its deps/", d.display())
+        });
+        CliError(format!(
+            "{file} not found {place}: build it with `{build}` at the corrugation workspace root \
+             (or `{build} -p {package}`), or pass {option} PATH"
+        ))
+    })
 }
 
 /// Where `corrugation fmu` writes the FMU by default: target/fmu/WheelsetTrackStability.fmu
@@ -269,19 +235,8 @@ fn sentence(report: &PackageReport, library: &Path) -> String {
 pub fn run(args: &FmuArgs) -> CliResult {
     let (exe_dir, root) = exe_context();
     let (exe_dir, root) = (exe_dir.as_deref(), root.as_deref());
-    let beside = |file: &str| exe_dir.is_some_and(|d| d.join(file).is_file());
-    // Both missing in a workspace: one cargo run builds both.
-    let (so, curving_so) = match (&args.so, &args.curving_so, root) {
-        (None, None, Some(root))
-            if !beside(CDYLIB_FILE_NAME) && !beside(CURVING_CDYLIB_FILE_NAME) =>
-        {
-            build_cdylibs(root)?
-        }
-        _ => (
-            locate_cdylib(args.so.as_deref(), exe_dir, root)?,
-            locate_curving_cdylib(args.curving_so.as_deref(), exe_dir, root)?,
-        ),
-    };
+    let so = locate_cdylib(args.so.as_deref(), exe_dir)?;
+    let curving_so = locate_curving_cdylib(args.curving_so.as_deref(), exe_dir)?;
     let out = args.out.clone().unwrap_or_else(|| default_fmu_path(root));
     let curving_out = args
         .curving_out

@@ -12,7 +12,7 @@ use std::time::Instant;
 use clap::Args;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 
-use super::fmu::{build_cdylib, default_fmu_path, exe_context, FMU_FILE_NAME};
+use super::fmu::{default_fmu_path, exe_context, locate_cdylib, FMU_FILE_NAME};
 pub use super::run_output::{curving_csv, damping_svg, modes_csv};
 use super::stability::{load_config, progress_on_stderr};
 use super::{finite, to_json, write_file, CliError, CliResult};
@@ -42,8 +42,9 @@ The route:
      WheelsetTrackStability.fmu loaded by our own FMI host (--fmu PATH, else
      target/fmu/WheelsetTrackStability.fmu in the workspace, packaged first as
      `corrugation fmu` does, said on stderr, when it is missing or older than
-     libcorrugation_fmu.so, which `cargo build --release -p corrugation-fmu` brings up to
-     date first), or with --in-process by the library in this process;
+     libcorrugation_fmu.so, found beside this executable or in its deps/ folder, where
+     `cargo build --release` at the workspace root puts it; cargo is not run by this
+     command), or with --in-process by the library in this process;
   4. the report: the curving table, the operating point, the unstable modes, and a verdict
      in words: which rail is prone to corrugation, the corrugation wavelength v/f of the
      least-damped unstable mode, and how far ξ is from the stability limit.
@@ -166,10 +167,10 @@ impl RunArgs {
 }
 
 /// The FMU to use: `--fmu PATH`, else the workspace's target/fmu/WheelsetTrackStability.fmu,
-/// packaged first (as `corrugation fmu`) when it is missing or older than the cdylib. The
-/// cdylib is brought up to date by cargo first (`cargo build --release -p corrugation-fmu`, a
-/// no-op when its sources did not change), so the FMU is never older than the library this
-/// executable was built from. Returns the path and whether it was packaged now.
+/// packaged first (as `corrugation fmu`) when it is missing or older than the cdylib, which is
+/// found as `corrugation fmu` finds it ([`locate_cdylib`], no cargo at run time; `cargo run
+/// --release` builds it with this executable). Returns the path and whether it was packaged
+/// now.
 fn locate_fmu(given: Option<&Path>) -> Result<(PathBuf, bool), CliError> {
     if let Some(path) = given {
         return if path.is_file() {
@@ -178,14 +179,14 @@ fn locate_fmu(given: Option<&Path>) -> Result<(PathBuf, bool), CliError> {
             Err(CliError(format!("--fmu {}: no such file", path.display())))
         };
     }
-    let (_, root) = exe_context();
+    let (exe_dir, root) = exe_context();
     let Some(root) = root else {
         return Err(CliError(format!(
             "no --fmu given and no corrugation workspace above this executable to find target/fmu/{FMU_FILE_NAME} in: pass --fmu PATH or --in-process"
         )));
     };
     let path = default_fmu_path(Some(&root));
-    let so = build_cdylib(&root)?;
+    let so = locate_cdylib(None, exe_dir.as_deref())?;
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
     let reason = match (modified(&path), modified(&so)) {
         (None, _) => "not found",
