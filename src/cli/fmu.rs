@@ -273,3 +273,93 @@ pub fn run(args: &FmuArgs) -> CliResult {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::archive::TempDir;
+    use std::time::{Duration, SystemTime};
+
+    /// `dir` as a target/release/ with the given cdylibs beside the executable and in deps/,
+    /// each with the modification time `age_s` seconds in the past.
+    fn library(dir: &Path, place: &str, file: &str, age_s: u64) -> PathBuf {
+        let folder = dir.join(place);
+        std::fs::create_dir_all(&folder).unwrap();
+        let path = folder.join(file);
+        let handle = std::fs::File::create(&path).unwrap();
+        handle
+            .set_modified(SystemTime::now() - Duration::from_secs(age_s))
+            .unwrap();
+        path
+    }
+
+    #[test]
+    fn a_missing_library_is_one_line_naming_the_build_command() {
+        let dir = TempDir::new("corrugation-cdylib-missing").unwrap();
+        let release = dir.path().join("release");
+        std::fs::create_dir_all(&release).unwrap();
+        let error = locate_cdylib(None, Some(&release)).unwrap_err().0;
+        assert_eq!(error.lines().count(), 1, "{error}");
+        assert!(
+            error.starts_with("libcorrugation_fmu.so not found in "),
+            "{error}"
+        );
+        assert!(error.contains("`cargo build --release`"), "{error}");
+        assert!(
+            error.contains("`cargo build --release -p corrugation-fmu`"),
+            "{error}"
+        );
+        assert!(error.ends_with("or pass --so PATH"), "{error}");
+        let error = locate_curving_cdylib(None, Some(&release)).unwrap_err().0;
+        assert!(error.starts_with("libcorrugation_fmu_curving.so not found"));
+        assert!(error.contains("-p corrugation-fmu-curving`"), "{error}");
+        assert!(error.ends_with("or pass --curving-so PATH"), "{error}");
+        // A debug executable is told the debug build.
+        let debug = dir.path().join("debug");
+        std::fs::create_dir_all(&debug).unwrap();
+        let error = locate_cdylib(None, Some(&debug)).unwrap_err().0;
+        assert!(error.contains("`cargo build` at"), "{error}");
+        // No executable directory at all.
+        let error = locate_cdylib(None, None).unwrap_err().0;
+        assert!(
+            error.contains("not found beside this executable"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn the_library_is_found_beside_the_executable_or_in_deps_the_newer_first() {
+        let dir = TempDir::new("corrugation-cdylib-found").unwrap();
+        let release = dir.path();
+        // Only deps/ (after `cargo run --release`).
+        let deps = library(release, "deps", CDYLIB_FILE_NAME, 100);
+        assert_eq!(locate_cdylib(None, Some(release)).unwrap(), deps);
+        // An older copy beside the executable does not shadow the fresh deps/ build.
+        let beside = library(release, "", CDYLIB_FILE_NAME, 1000);
+        assert_eq!(locate_cdylib(None, Some(release)).unwrap(), deps);
+        // A newer copy beside it (installed or uplifted later) is taken.
+        library(release, "", CDYLIB_FILE_NAME, 10);
+        assert_eq!(locate_cdylib(None, Some(release)).unwrap(), beside);
+        // The curving library is looked for on its own.
+        assert!(locate_curving_cdylib(None, Some(release)).is_err());
+        let curving = library(release, "", CURVING_CDYLIB_FILE_NAME, 0);
+        assert_eq!(locate_curving_cdylib(None, Some(release)).unwrap(), curving);
+    }
+
+    #[test]
+    fn a_given_library_must_exist_and_wins() {
+        let dir = TempDir::new("corrugation-cdylib-given").unwrap();
+        let release = dir.path();
+        library(release, "deps", CDYLIB_FILE_NAME, 0);
+        let mine = library(release, "mine", "my.so", 500);
+        assert_eq!(locate_cdylib(Some(&mine), Some(release)).unwrap(), mine);
+        let none = release.join("none.so");
+        let error = locate_curving_cdylib(Some(&none), Some(release))
+            .unwrap_err()
+            .0;
+        assert_eq!(
+            error,
+            format!("--curving-so {}: no such file", none.display())
+        );
+    }
+}
