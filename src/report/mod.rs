@@ -8,7 +8,7 @@
 //! Self-check: the page script counts uncaught errors and `console.error` calls, and writes
 //! the count and the WebGL viewer's state into `<html data-errors=… data-webgl=…
 //! data-ready=…>`, so a headless browser's `--dump-dom` shows whether the page ran cleanly
-//! (tests/html_report.rs).
+//! (cli/tests/html_report.rs).
 
 pub mod profiles;
 pub mod route;

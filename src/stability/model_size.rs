@@ -3,7 +3,7 @@
 //! naming its largest part instead of ending in an allocation abort or hours of meshing.
 //!
 //! Counts (estimates: 22 663 against 21 119 built equations at the defaults, 29 703 against
-//! 33 611 for a 2.4 m solid track; `tests/bad_config.rs` keeps them within 0.8–2×):
+//! 33 611 for a 2.4 m solid track; `cli/tests/bad_config.rs` keeps them within 0.8–2×):
 //! * a quadrilateral mesh of a section of area A and perimeter P at element size h has about
 //!   A/h² + P/(2h) + 1 nodes;
 //! * a wheel revolved over n_θ segments has n_θ × (section nodes) nodes; the axle about
