@@ -196,6 +196,10 @@ fn averaged_curvature(p: &Profile, s: f64, d1: f64, d2: f64) -> f64 {
     (b1.atan() - a1.atan()) / len
 }
 
+/// How far (m) the rail surface continues beyond the ends of its profile along the end
+/// tangents ([`ContactGeometry::rail_surface`]).
+pub const RAIL_EXTENSION_M: f64 = 5e-3;
+
 /// Grid step (m) of the global gap search before Newton refinement.
 const GRID_STEP: f64 = 0.5e-3;
 
@@ -308,11 +312,8 @@ impl ContactGeometry {
         let (c, sn) = (ph.c, ph.s);
         let (sw, hw) = (self.a + s, -(self.r0 + zw));
         let big_s = e + c * sw - sn * hw;
-        if !self.rail.contains(big_s) {
-            return None;
-        }
+        let (zr, zr1, zr2) = self.rail_surface(big_s)?;
         let h = hc + sn * sw + c * hw;
-        let (zr, zr1, zr2) = self.rail.eval(big_s);
         let (hr, hr1, hr2) = (-zr, -zr1, -zr2);
         let (ds, dds) = (c + sn * zw1, sn * zw2);
         let (dh, ddh) = (sn - c * zw1, -c * zw2);
@@ -322,10 +323,32 @@ impl ContactGeometry {
         Some((g, g1, g2, big_s))
     }
 
+    /// The rail surface z, z', z'' at lateral position `s` (side frame): the profile inside its
+    /// range, and beyond either end, for [`RAIL_EXTENSION_M`], the end's tangent line (z'' = 0).
+    /// The profile stops where its slope passes 80° ([`crate::profile::MAX_SLOPE`]), at the
+    /// gauge corner; a flange pressed against the corner penetrates up to that end, and
+    /// without the continuation the penetrated region would be cut there, its deepest point and
+    /// its force jumping as the end crosses the search grid.
+    fn rail_surface(&self, s: f64) -> Option<(f64, f64, f64)> {
+        if self.rail.contains(s) {
+            return Some(self.rail.eval(s));
+        }
+        let (lo, hi) = self.rail.s_range();
+        let end = if s < lo && s > lo - RAIL_EXTENSION_M {
+            lo
+        } else if s > hi && s < hi + RAIL_EXTENSION_M {
+            hi
+        } else {
+            return None;
+        };
+        let (z, z1, _) = self.rail.eval(end);
+        Some((z + z1 * (s - end), z1, 0.0))
+    }
+
     fn point(&self, s: f64, e: f64, hc: f64, ph: Roll) -> Option<SurfacePoint> {
         let (g, _, _, big_s) = self.gap(s, e, hc, ph)?;
         let (zw, zw1, zw2) = self.wheel.eval(s);
-        let (zr, zr1, zr2) = self.rail.eval(big_s);
+        let (zr, zr1, zr2) = self.rail_surface(big_s)?;
         Some(SurfacePoint {
             gap: g,
             contact_angle: (-zr1).atan(),
@@ -452,6 +475,35 @@ impl ContactGeometry {
             }
             if sw <= 0.0 {
                 continue;
+            }
+            if let Some(mut p) = self.point(ss / sw, e, hc, ph) {
+                p.gap = gmin;
+                out.push(p);
+            }
+        }
+        // A run of negative gaps with no interior minimum: its deepest point lies at the end of
+        // the rail profile (a flange against the steep gauge face beyond the modelled head).
+        // It is a region too, with the deepest grid gap, so that its force grows from zero as
+        // it starts to penetrate instead of appearing whole once a minimum has moved inside.
+        let mut k = 0;
+        while k < vals.len() {
+            if !matches!(vals[k], Some(g) if g < 0.0) {
+                k += 1;
+                continue;
+            }
+            let lo = k;
+            while k < vals.len() && matches!(vals[k], Some(g) if g < 0.0) {
+                k += 1;
+            }
+            if used.iter().any(|&(a, b)| a <= lo && lo < b.max(a + 1)) {
+                continue;
+            }
+            let (mut sw, mut ss, mut gmin) = (0.0, 0.0, 0.0f64);
+            for (v, s) in vals[lo..k].iter().zip(&self.grid[lo..k]) {
+                let g = v.unwrap_or(0.0);
+                sw += -g;
+                ss += -g * s;
+                gmin = gmin.min(g);
             }
             if let Some(mut p) = self.point(ss / sw, e, hc, ph) {
                 p.gap = gmin;
