@@ -172,12 +172,6 @@ impl ShiftedFactor<'_> {
             MemStack::new(&mut mem),
         );
     }
-
-    /// Solves (K − σM) x = b in place for one vector.
-    pub fn solve_vector(&self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        self.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
-    }
 }
 
 /// Fewest columns per thread in [`ShiftedFactor::solve_in_place`].

@@ -510,18 +510,6 @@ impl Sweep {
         key.extend([op.high.contact_angle_deg, op.low.contact_angle_deg].map(f64::to_bits));
         key
     }
-
-    /// Runs every point in the current rayon pool and returns the outcomes in sweep order.
-    pub fn run_in_memory(&self) -> Result<Vec<PointOutcome>, String> {
-        let plan = self.plan()?;
-        let outcomes = std::sync::Mutex::new(Vec::with_capacity(self.len()));
-        plan.execute(&vec![false; self.len()], &|o, _| {
-            outcomes.lock().expect("outcomes").push(o.clone())
-        });
-        let mut outcomes = outcomes.into_inner().expect("outcomes");
-        outcomes.sort_by_key(|o| o.index);
-        Ok(outcomes)
-    }
 }
 
 /// The leading wheelset's operating point and curving summary of one curve, or why the

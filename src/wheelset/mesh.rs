@@ -181,15 +181,6 @@ impl WheelMesh {
         self.ring(p)
     }
 
-    /// Every node of the tread surface: one ring per tread section node, in increasing a.
-    pub fn tread_rings(&self) -> Vec<Vec<usize>> {
-        self.section
-            .tread_nodes
-            .iter()
-            .map(|&p| self.ring(p))
-            .collect()
-    }
-
     /// Nodes of the hub bore (all rings of the bore section nodes).
     pub fn bore_nodes(&self) -> Vec<usize> {
         self.section

@@ -282,11 +282,6 @@ impl ContactGeometry {
         self.r0
     }
 
-    /// Lateral position of the tread datum from the wheelset centre (m).
-    pub fn datum_offset(&self) -> f64 {
-        self.a
-    }
-
     /// Gap and its first two derivatives along the wheel coordinate s, for shift `e`, centre
     /// height `hc` and side roll `ph`; `None` when s or S(s) lies outside the profiles.
     fn gap(&self, s: f64, e: f64, hc: f64, ph: Roll) -> Option<(f64, f64, f64, f64)> {
