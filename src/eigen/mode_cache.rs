@@ -58,7 +58,12 @@ pub fn cache_key(system: &SystemMatrices, settings: &RealModeSettings) -> String
     feed(MAGIC);
     feed_matrix(&mut feed, &system.stiffness, true);
     feed_matrix(&mut feed, &system.mass, false);
-    let settings_json = serde_json::to_string(settings).unwrap_or_default();
+    // The time limit does not change the modes, so it is not part of the key.
+    let modes_settings = RealModeSettings {
+        max_solve_seconds: None,
+        ..settings.clone()
+    };
+    let settings_json = serde_json::to_string(&modes_settings).unwrap_or_default();
     feed(settings_json.as_bytes());
     format!("{:016x}{:016x}", fnv.finish(), sip.finish())
 }

@@ -54,7 +54,17 @@ pub struct RealModeSettings {
     pub block_size: usize,
     /// Seed of the random start vectors (results are reproducible).
     pub seed: u64,
+    /// The time an analysis may take (s); absent: [`DEFAULT_MAX_SOLVE_SECONDS`]. A model
+    /// estimated to take longer is refused before it is built
+    /// (`crate::stability::model_size`), and an extraction still running at this time stops
+    /// with an error naming the setting.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_solve_seconds: Option<f64>,
 }
+
+/// The default of [`RealModeSettings::max_solve_seconds`]: two hours, four times the
+/// paper-size analysis (1e6 DOF, 23.5–50 min, docs/performance.md).
+pub const DEFAULT_MAX_SOLVE_SECONDS: f64 = 7200.0;
 
 impl Default for RealModeSettings {
     fn default() -> Self {
@@ -66,6 +76,7 @@ impl Default for RealModeSettings {
             max_lanczos_steps: 1000,
             block_size: 16,
             seed: 20261214,
+            max_solve_seconds: None,
         }
     }
 }
@@ -85,6 +96,12 @@ impl RealModeSettings {
                 ));
             }
         }
+        let seconds = self.time_limit_seconds();
+        if !(seconds.is_finite() && seconds > 0.0) {
+            return Err(format!(
+                "solver.lanczos.max_solve_seconds must be finite and > 0, got {seconds}"
+            ));
+        }
         if self.modes_per_shift == 0
             || self.max_lanczos_steps < 2
             || self.block_size == 0
@@ -97,6 +114,11 @@ impl RealModeSettings {
             ));
         }
         Ok(())
+    }
+
+    /// [`Self::max_solve_seconds`] or its default (s).
+    pub fn time_limit_seconds(&self) -> f64 {
+        self.max_solve_seconds.unwrap_or(DEFAULT_MAX_SOLVE_SECONDS)
     }
 }
 
@@ -298,6 +320,7 @@ pub fn real_modes_with_progress(
             residual_tolerance: settings.residual_tolerance,
             lower,
             upper,
+            deadline: (start, settings.time_limit_seconds()),
         };
         let run = lanczos_run(system, &current, &locked, &limits, &mut rng)?;
         shifts.push(ShiftRecord {

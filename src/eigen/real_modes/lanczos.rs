@@ -13,6 +13,8 @@
 //! subspace) gets B_j column entries of zero on the diagonal and is replaced by a fresh random
 //! vector, orthogonal to everything; T stays exact because A is self-adjoint.
 
+use std::time::Instant;
+
 use faer::{Mat, MatMut, MatRef};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -157,6 +159,21 @@ pub(super) struct RunLimits {
     pub residual_tolerance: f64,
     pub lower: f64,
     pub upper: f64,
+    /// When the extraction started and the seconds it may take
+    /// (`[solver.lanczos] max_solve_seconds`): a run still going then stops with an error.
+    pub deadline: (Instant, f64),
+}
+
+/// The error of an extraction that ran past its time limit, after `steps` Lanczos vectors at
+/// this shift.
+fn time_limit_error(limits: &RunLimits, steps: usize) -> EigenError {
+    let (start, limit) = limits.deadline;
+    EigenError::NotConverged {
+        detail: format!(
+            "the real-mode extraction stopped after {:.0} s at its time limit              ([solver.lanczos] max_solve_seconds = {limit}), {steps} Lanczos vectors into a              shift: raise the limit or make the model smaller",
+            start.elapsed().as_secs_f64()
+        ),
+    }
 }
 
 /// One block Lanczos run at the shift of `factor`, deflated against `locked`. Returns the
@@ -196,6 +213,9 @@ pub(super) fn lanczos_run(
     // of T costs O(m³)).
     let check_every = 10.max(2 * p);
     loop {
+        if limits.deadline.0.elapsed().as_secs_f64() > limits.deadline.1 {
+            return Err(time_limit_error(limits, basis.len()));
+        }
         let p = q.ncols();
         basis.push(q.as_ref(), mq.as_ref());
         let mut w = mq.clone();
@@ -532,4 +552,54 @@ fn accept(
         );
     }
     run
+}
+
+#[cfg(test)]
+mod tests {
+    use faer::sparse::{SparseColMat, Triplet};
+    use rand::SeedableRng;
+
+    use super::*;
+    use crate::eigen::craig_bampton::pseudo_dofs;
+    use crate::eigen::factor::PencilAnalysis;
+
+    /// A run that starts after its time limit stops with an error naming the setting.
+    #[test]
+    fn a_run_past_its_time_limit_stops_with_an_error_naming_the_setting() {
+        let n = 40;
+        let diagonal = |d: &dyn Fn(usize) -> f64| {
+            let t: Vec<_> = (0..n).map(|i| Triplet::new(i, i, d(i))).collect();
+            SparseColMat::try_new_from_triplets(n, n, &t).expect("diagonal")
+        };
+        let system = SystemMatrices {
+            stiffness: diagonal(&|i| 1.0 + i as f64),
+            mass: diagonal(&|_| 1.0),
+            damping: diagonal(&|_| 0.0),
+            friction_stiffness: diagonal(&|_| 0.0),
+            dofs: pseudo_dofs(n),
+        };
+        let analysis = PencilAnalysis::new(&system.stiffness, &system.mass).expect("pattern");
+        let factor = analysis.factor(-0.5).expect("regular shift");
+        let locked = MBasis::with_capacity(n, 0);
+        let mut limits = RunLimits {
+            want: 5,
+            max_steps: 20,
+            block_size: 2,
+            ritz_tolerance: 1e-11,
+            residual_tolerance: 1e-8,
+            lower: -1.0,
+            upper: 10.5,
+            deadline: (Instant::now(), f64::INFINITY),
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let run = lanczos_run(&system, &factor, &locked, &limits, &mut rng).expect("no limit");
+        assert!(run.values.len() >= 5, "{:?}", run.values);
+        limits.deadline = (Instant::now(), -1.0);
+        let Err(error) = lanczos_run(&system, &factor, &locked, &limits, &mut rng) else {
+            panic!("a run past its time limit must stop");
+        };
+        let message = error.to_string();
+        assert!(message.contains("max_solve_seconds"), "{message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+    }
 }

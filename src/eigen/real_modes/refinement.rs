@@ -151,6 +151,7 @@ mod tests {
             residual_tolerance: 1e-8,
             lower: -0.01,
             upper: 100.0,
+            deadline: (std::time::Instant::now(), f64::INFINITY),
         };
         // Mode 2 with 1e-6 of the 1e8 mode (residual ≈ 1e2): it must come back clean. A copy
         // of locked mode 1 must not come back at all.
