@@ -76,6 +76,31 @@ fn configurations_too_large_or_meaningless_exit_2_with_one_line() {
         ),
         ("[solver]\nunstable_below = nan\n", "unstable_below"),
         ("[track]\ngauge_m = 100\n", "gauge_m"),
+        ("[wheelset.wheel]\nrolling_radius_m = 1e6\n", "too large"),
+        ("[track]\ntrack_length_m = 1e5\n", "too large"),
+        // Fit in memory, but would take hours: refused by the time estimate.
+        ("[track]\ntrack_length_m = 1e4\n", "max_solve_seconds"),
+        (
+            "[solver]\ncomponent_cutoff_factor = 1e6\n",
+            "max_solve_seconds",
+        ),
+        ("[solver]\nf_extract_hz = 1e9\n", "max_solve_seconds"),
+        (
+            "[solver]\nf_max_hz = 1e9\nf_extract_hz = 1e9\n",
+            "max_solve_seconds",
+        ),
+        (
+            "[solver.lanczos]\nmax_solve_seconds = 1\n",
+            "max_solve_seconds",
+        ),
+        (
+            "[solver.lanczos]\nmax_solve_seconds = nan\n",
+            "max_solve_seconds",
+        ),
+        (
+            "[solver.lanczos]\nmax_solve_seconds = 0\n",
+            "max_solve_seconds",
+        ),
     ];
     for (tag, (toml, expected)) in cases.iter().enumerate() {
         let (code, stderr) = stability_with(toml, tag);
@@ -171,4 +196,53 @@ fn dry_run_prints_the_estimate_without_building() {
     let equations = estimate["equations"].as_f64().unwrap();
     assert!((15_000.0..40_000.0).contains(&equations), "{estimate}");
     assert!(estimate["assembly_bytes"].as_f64().unwrap() > 0.0);
+    let seconds = estimate["solve_seconds"].as_f64().unwrap();
+    assert!((5.0..60.0).contains(&seconds), "{estimate}");
+    let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .args(["stability", "--dry-run"])
+        .output()
+        .expect("run corrugation");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("time to build and solve about"), "{text}");
+    assert!(text.contains("real modes: wheelset"), "{text}");
+}
+
+/// The time estimate reproduces the cold runs it was calibrated on (the table in
+/// src/stability/model_size.rs: 2 cores of an AMD EPYC) within 0.5–2×, and keeps the
+/// paper-size substructured analysis (23.5–50.8 min measured, docs/performance.md) under the
+/// default limit of two hours.
+#[test]
+fn the_time_estimate_reproduces_its_calibration_runs() {
+    use corrugation::stability::config::StabilityConfig;
+    use corrugation::stability::model_size::ModelSizeEstimate;
+    let runs = [
+        ("", 16.2),
+        (
+            "fidelity = \"solid\"\n[track]\ntrack_length_m = 2.4\n",
+            18.9,
+        ),
+        ("[track]\ntrack_length_m = 36.0\n", 243.0),
+        ("[solver]\nf_extract_hz = 3600.0\n", 30.2),
+    ];
+    for (text, measured_s) in runs {
+        let config = StabilityConfig::from_toml_str(text).unwrap();
+        let estimate = ModelSizeEstimate::of(&config).unwrap();
+        let ratio = estimate.solve_seconds / measured_s;
+        assert!(
+            (0.5..2.0).contains(&ratio),
+            "{text:?}: estimated {:.1} s, measured {measured_s} s",
+            estimate.solve_seconds
+        );
+    }
+    let paper = "fidelity = \"solid\"\n[track]\ntrack_length_m = 60\n[rail_mesh]\n\
+                 coarse_length_m = 0.025\n[solver]\nreal_modes = \"substructured\"\n\
+                 f_extract_hz = 1500\ncomplex_modes = \"dense\"\n";
+    let config = StabilityConfig::parse_toml_str(paper).unwrap();
+    let estimate = ModelSizeEstimate::of(&config).unwrap();
+    assert!(
+        (1400.0..7200.0).contains(&estimate.solve_seconds),
+        "paper size: {} s",
+        estimate.solve_seconds
+    );
+    estimate.check_time(7200.0).unwrap();
 }

@@ -384,17 +384,5 @@ fn coupling_table(k: &crate::stability::coupling::CouplingReport) -> String {
 
 /// The estimate of `--dry-run` as a table.
 fn dry_run_text(e: &ModelSizeEstimate) -> String {
-    format!(
-        "model size (estimated from the configuration, src/stability/model_size.rs):\n  \
-         wheels {:.0} nodes, axle {:.0} nodes\n  rails {:.0} stations each, {:.0} equations\n  \
-         sleepers {:.0}, support spring-dashpots {:.0}\n  equations {:.0}, memory to assemble {:.0} MiB\n",
-        e.wheel_nodes,
-        e.axle_nodes,
-        e.rail_stations,
-        e.rail_equations,
-        e.sleepers,
-        e.support_springs,
-        e.equations,
-        e.assembly_bytes / (1024.0 * 1024.0)
-    )
+    e.to_string()
 }

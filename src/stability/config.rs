@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use corrugation_vehicle::{rail_profile, wheel_profile, Profile};
 
-use super::model_size::ModelSizeEstimate;
+use super::model_size::{Extraction, ModelDescription, ModelSizeEstimate};
 use crate::eigen::RealModeSettings;
 use crate::track::{RailMesh, RailModel, TrackParameters};
 use crate::wheelset::WheelsetSpec;
@@ -277,6 +277,35 @@ impl StabilityConfig {
             }
             None => crate::machine::physical_memory_bytes().unwrap_or(f64::INFINITY),
         };
-        ModelSizeEstimate::of(self)?.check(limit_bytes)
+        let estimate = ModelSizeEstimate::of(self)?;
+        estimate.check(limit_bytes)?;
+        estimate.check_time(s.lanczos.time_limit_seconds())
+    }
+}
+
+impl<'a> From<&'a StabilityConfig> for ModelDescription<'a> {
+    /// The parts of the configuration that set the model's size and the modes to extract.
+    fn from(config: &'a StabilityConfig) -> Self {
+        let s = &config.solver;
+        let extraction = match s.real_modes {
+            RealModeMethod::Lanczos => Extraction::Whole {
+                extract_hz: s.f_extract_hz,
+            },
+            RealModeMethod::ComponentSynthesis => Extraction::Components {
+                component_hz: s.f_extract_hz * s.component_cutoff_factor,
+            },
+            RealModeMethod::Substructured => Extraction::Substructured {
+                component_hz: s.f_extract_hz * s.component_cutoff_factor,
+                pieces: config.track.track_length_m
+                    / (s.substructures.bays as f64 * config.track.sleeper_spacing_m),
+            },
+        };
+        ModelDescription {
+            fidelity: config.fidelity,
+            wheelset: &config.wheelset,
+            track: &config.track,
+            rail_mesh: &config.rail_mesh,
+            extraction,
+        }
     }
 }

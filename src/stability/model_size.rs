@@ -17,14 +17,101 @@
 //! Memory: a hexahedral stiffness row holds about 81 non-zeros (27 nodes × 3), K and M each
 //! 16 bytes per non-zero (value and row index), and assembly keeps the element triplets
 //! (24 bytes each, 576 per hexahedron): about 10 kB per equation before factorisation.
+//!
+//! Time ([`solve_seconds`]): the real modes to extract are counted per component, the
+//! wheelset's 57 below 2 700 Hz growing as f, the track's 32.5 per metre of track growing as
+//! √f (measured: 57 and 392 for the 12 m beam track, 1 154 for a 36 m one, 88 for a 2.4 m
+//! solid one, 119 and 496 at 5 400 Hz), each at most its equations. The constants of the
+//! time model were calibrated on the reference machine, 2 cores of an AMD EPYC shared with
+//! other jobs, 23 GiB, by cold runs (no mode cache) of `corrugation stability`:
+//!
+//! | model | equations | modes | measured | estimated |
+//! |---|---|---|---|---|
+//! | defaults (12 m beam track) | 21 119 | 449 | 16.2 s | 19.9 s |
+//! | 2.4 m solid track | 33 611 | 145 | 18.9 s | 15.7 s |
+//! | 36 m beam track | 22 319 | 1 211 | 243 s | 206 s |
+//! | defaults, f_extract_hz = 3 600 | 21 119 | 615 | 30.2 s | 39.4 s |
+//!
+//! `tests/time_estimate.rs` keeps the first two within 0.5–2× of a run on the test machine.
 
-use super::config::{Fidelity, StabilityConfig};
+use std::fmt;
+
 use crate::track::chn60::{chn60_outline, section_properties};
+use crate::track::{RailMesh, RailModel, TrackParameters};
+use crate::wheelset::WheelsetSpec;
 
 /// Bytes per equation while the matrices are assembled (module documentation).
 const BYTES_PER_EQUATION: f64 = 10_000.0;
 /// Bytes per spring–dashpot of the model (two attachment points, a direction, two values).
 const BYTES_PER_SPRING: f64 = 400.0;
+
+/// The frequency of the mode counts below (Hz): the default component cut-off, 1.5 × 1 800.
+const MODE_COUNT_REFERENCE_HZ: f64 = 2700.0;
+/// Real modes of the wheelset below [`MODE_COUNT_REFERENCE_HZ`] (module documentation).
+const WHEELSET_MODES: f64 = 57.0;
+/// Exponent of the wheelset's mode count in the frequency: 1, the constant modal density of
+/// a plate (the wheel webs; measured 57 → 119 modes from 2 700 to 5 400 Hz, 1.06).
+const WHEELSET_MODE_EXPONENT: f64 = 1.0;
+/// Real modes of the track per metre below [`MODE_COUNT_REFERENCE_HZ`].
+const TRACK_MODES_PER_M: f64 = 32.5;
+/// Exponent of the track's mode count in the frequency: ½, the bending waves of a beam,
+/// N = (L/π)(ρAω²/EI)^¼ (the measured 392 → 496 of the 12 m beam track, 0.34, is held
+/// down by its 872 equations).
+const TRACK_MODE_EXPONENT: f64 = 0.5;
+/// Residual vectors added to the Ritz basis (36 per component).
+const RESIDUAL_VECTORS: f64 = 72.0;
+/// [`solve_seconds`]: a, per equation.
+const SECONDS_PER_EQUATION: f64 = 6e-5;
+/// [`solve_seconds`]: b, per Lanczos vector and equation.
+const SECONDS_PER_LANCZOS_VECTOR_EQUATION: f64 = 5e-7;
+/// [`solve_seconds`]: m₀, Lanczos vectors before the first mode converges.
+const STARTUP_VECTORS: f64 = 300.0;
+/// [`solve_seconds`]: c, per equation and squared mode count.
+const SECONDS_PER_LOCKED_PRODUCT: f64 = 9.3e-9;
+/// [`solve_seconds`]: d, per equation and Ritz vector.
+const SECONDS_PER_PROJECTION: f64 = 8e-7;
+/// [`solve_seconds`]: e, per Ritz vector to the fourth.
+const SECONDS_PER_DENSE_FOURTH: f64 = 5.5e-11;
+
+/// What the estimate needs of a configuration (`StabilityConfig` converts into it).
+#[derive(Debug, Clone, Copy)]
+pub struct ModelDescription<'a> {
+    /// Beam or solid rails.
+    pub fidelity: RailModel,
+    /// The wheelset's geometry and mesh.
+    pub wheelset: &'a WheelsetSpec,
+    /// The track.
+    pub track: &'a TrackParameters,
+    /// The rails' mesh.
+    pub rail_mesh: &'a RailMesh,
+    /// How the real modes are extracted.
+    pub extraction: Extraction,
+}
+
+/// How the real modes are extracted, for the time estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Extraction {
+    /// The wheelset's and the track's modes separately up to `component_hz`
+    /// (f_extract × component_cutoff_factor), joined by Rayleigh–Ritz (component synthesis).
+    Components {
+        /// Highest component mode (Hz).
+        component_hz: f64,
+    },
+    /// The track cut into `pieces` substructures, each reduced by its modes up to
+    /// `component_hz`, then Lanczos on the wheelset and the reduced track together (estimated
+    /// as the wheelset and one substructure's equations).
+    Substructured {
+        /// Highest fixed-interface mode of a substructure (Hz).
+        component_hz: f64,
+        /// Substructures along the track.
+        pieces: f64,
+    },
+    /// Lanczos on the whole coupled model up to `extract_hz`.
+    Whole {
+        /// Highest mode (Hz).
+        extract_hz: f64,
+    },
+}
 
 /// The estimated size of a configuration's model.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -45,13 +132,20 @@ pub struct ModelSizeEstimate {
     pub equations: f64,
     /// Memory to assemble the matrices (bytes).
     pub assembly_bytes: f64,
+    /// Real modes of the wheelset to extract ([`Extraction`]).
+    pub wheelset_modes: f64,
+    /// Real modes of the track to extract.
+    pub track_modes: f64,
+    /// Time to build and solve the model on the reference machine ([`solve_seconds`]) (s).
+    pub solve_seconds: f64,
 }
 
 impl ModelSizeEstimate {
     /// The estimate for `config`; an error when a dimension makes it meaningless (checked by
     /// the configuration's own validation first).
-    pub fn of(config: &StabilityConfig) -> Result<ModelSizeEstimate, String> {
-        let ws = &config.wheelset;
+    pub fn of<'a>(model: impl Into<ModelDescription<'a>>) -> Result<ModelSizeEstimate, String> {
+        let config = model.into();
+        let ws = config.wheelset;
         let h = ws.element_size_m;
         let outline = ws.wheel.outline().map_err(|e| e.to_string())?;
         let wheel_section_nodes = section_nodes(&outline, h);
@@ -62,8 +156,8 @@ impl ModelSizeEstimate {
         let rings = 0.5 * ws.axle.body_diameter_m / h + 1.0;
         let axle_nodes = ws.n_theta as f64 * rings * axial_stations;
 
-        let track = &config.track;
-        let mesh = &config.rail_mesh;
+        let track = config.track;
+        let mesh = config.rail_mesh;
         let sleepers = (track.track_length_m / track.sleeper_spacing_m).floor() + 1.0;
         let rail_stations =
             2.0 * graded_elements(
@@ -76,12 +170,46 @@ impl ModelSizeEstimate {
         let rail_equations = 2.0
             * rail_stations
             * match config.fidelity {
-                Fidelity::Beam => 6.0,
-                Fidelity::Solid => 3.0 * section_nodes(&chn60_outline(), mesh.section_element_m),
+                RailModel::Beam => 6.0,
+                RailModel::Solid => 3.0 * section_nodes(&chn60_outline(), mesh.section_element_m),
             };
         let support_springs = 2.0 * 2.0 * sleepers * track.support_points_per_sleeper as f64;
         let equations = 3.0 * (wheel_nodes + axle_nodes) + rail_equations + 6.0 * sleepers;
         let assembly_bytes = equations * BYTES_PER_EQUATION + support_springs * BYTES_PER_SPRING;
+        let wheelset_equations = 3.0 * (wheel_nodes + axle_nodes);
+        let track_equations = equations - wheelset_equations;
+        let mode_hz = match config.extraction {
+            Extraction::Components { component_hz }
+            | Extraction::Substructured { component_hz, .. } => component_hz,
+            Extraction::Whole { extract_hz } => extract_hz,
+        };
+        let wheelset_modes = (WHEELSET_MODES
+            * (mode_hz / MODE_COUNT_REFERENCE_HZ).powf(WHEELSET_MODE_EXPONENT))
+        .min(wheelset_equations);
+        let track_modes = (TRACK_MODES_PER_M
+            * track.track_length_m
+            * (mode_hz / MODE_COUNT_REFERENCE_HZ).powf(TRACK_MODE_EXPONENT))
+        .min(track_equations);
+        let components = match config.extraction {
+            Extraction::Components { .. } => vec![
+                (1.0, wheelset_equations, wheelset_modes),
+                (1.0, track_equations, track_modes),
+            ],
+            Extraction::Substructured { pieces, .. } => {
+                let pieces = pieces.max(1.0);
+                let piece_equations = track_equations / pieces;
+                vec![
+                    (pieces, piece_equations, track_modes / pieces),
+                    (
+                        1.0,
+                        wheelset_equations + piece_equations,
+                        wheelset_modes + track_modes,
+                    ),
+                ]
+            }
+            Extraction::Whole { .. } => vec![(1.0, equations, wheelset_modes + track_modes)],
+        };
+        let solve_seconds = solve_seconds(equations, &components, wheelset_modes + track_modes);
         Ok(ModelSizeEstimate {
             wheel_nodes,
             axle_nodes,
@@ -91,7 +219,28 @@ impl ModelSizeEstimate {
             support_springs,
             equations,
             assembly_bytes,
+            wheelset_modes,
+            track_modes,
+            solve_seconds,
         })
+    }
+
+    /// Refuses a model whose build and solve are estimated to take longer than
+    /// `limit_seconds` (`[solver.lanczos] max_solve_seconds`), naming what makes it slow.
+    pub fn check_time(&self, limit_seconds: f64) -> Result<(), String> {
+        if self.solve_seconds.is_finite() && self.solve_seconds <= limit_seconds {
+            return Ok(());
+        }
+        Err(format!(
+            "the analysis would take about {} (estimated from {} equations and {} real modes; \
+             limit {}): raise [solver.lanczos] max_solve_seconds, or make the model smaller \
+             ([track] track_length_m, the mesh sizes) or the mode count lower ([solver] \
+             f_extract_hz, component_cutoff_factor)",
+            format_seconds(self.solve_seconds),
+            format_count(self.equations),
+            format_count(self.wheelset_modes + self.track_modes),
+            format_seconds(limit_seconds)
+        ))
     }
 
     /// Refuses a model whose assembly would need more than `limit_bytes`, naming the part of
@@ -145,6 +294,89 @@ fn graded_elements(extent: f64, fine: f64, coarse: f64, growth: f64) -> f64 {
         ((extent * (growth - 1.0) / fine + 1.0).ln() / growth.ln()).ceil()
     } else {
         growing + ((extent - covered) / coarse).ceil()
+    }
+}
+
+/// The time to build and solve a model of `equations` equations whose real modes come from
+/// the extractions `components` (how many alike, equations n and modes m of each) and are
+/// `modes` in all.
+///
+/// T = a N + Σ (b n (m + m₀) + c n m²) + d N r + e r⁴ with r = modes + 72 residual vectors:
+/// assembly and factorisations (a N); per extraction the Lanczos vectors, each one solve
+/// with the factor and a reorthogonalisation (b n per vector, m₀ vectors spent before the
+/// first converges), and the reorthogonalisation against the locked modes (c n m²); the
+/// projection of the matrices on the r Ritz vectors and the Rayleigh–Ritz solve (d N r), and
+/// the friction-free companion matrix of size 2r, diagonalised densely (e r⁴: an r³ solve whose
+/// time grew as r⁴·⁸ from r = 521 to 1 283, as the matrices leave the cache and the low-rank
+/// update falls back to the dense solve; r³ would underestimate the 36 m track threefold).
+/// The constants are calibrated on the reference machine (module documentation).
+pub fn solve_seconds(equations: f64, components: &[(f64, f64, f64)], modes: f64) -> f64 {
+    let extraction: f64 = components
+        .iter()
+        .map(|&(count, n, m)| {
+            count
+                * (SECONDS_PER_LANCZOS_VECTOR_EQUATION * n * (m + STARTUP_VECTORS)
+                    + SECONDS_PER_LOCKED_PRODUCT * n * m * m)
+        })
+        .sum();
+    let ritz = modes + RESIDUAL_VECTORS;
+    SECONDS_PER_EQUATION * equations
+        + extraction
+        + SECONDS_PER_PROJECTION * equations * ritz
+        + SECONDS_PER_DENSE_FOURTH * ritz.powi(4)
+}
+
+/// `1.2 s`, `3.4 min`, `5.6 h`, `7.8e3 h`.
+fn format_seconds(seconds: f64) -> String {
+    if seconds < 60.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 3600.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 3.6e7 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.1e} h", seconds / 3600.0)
+    }
+}
+
+impl fmt::Display for ModelSizeEstimate {
+    /// The table of `stability --dry-run`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "model size (estimated from the configuration, src/stability/model_size.rs):"
+        )?;
+        writeln!(
+            f,
+            "  wheels {:.0} nodes, axle {:.0} nodes",
+            self.wheel_nodes, self.axle_nodes
+        )?;
+        writeln!(
+            f,
+            "  rails {:.0} stations each, {:.0} equations",
+            self.rail_stations, self.rail_equations
+        )?;
+        writeln!(
+            f,
+            "  sleepers {:.0}, support spring-dashpots {:.0}",
+            self.sleepers, self.support_springs
+        )?;
+        writeln!(
+            f,
+            "  equations {:.0}, memory to assemble {:.0} MiB",
+            self.equations,
+            self.assembly_bytes / (1024.0 * 1024.0)
+        )?;
+        writeln!(
+            f,
+            "  real modes: wheelset {:.0}, track {:.0}",
+            self.wheelset_modes, self.track_modes
+        )?;
+        writeln!(
+            f,
+            "  time to build and solve about {} (on the reference machine)",
+            format_seconds(self.solve_seconds)
+        )
     }
 }
 
