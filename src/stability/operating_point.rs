@@ -65,13 +65,21 @@ impl OperatingPoint {
         }
     }
 
-    /// Checks the speed (the wheel inputs are checked with their contacts).
+    /// Checks the speed and that both normal forces or neither are given (the wheel inputs are
+    /// checked with their contacts).
     pub fn validate(&self) -> Result<(), String> {
         if !(self.speed_mps.is_finite() && self.speed_mps >= 0.0) {
             return Err(format!(
                 "speed must be finite and ≥ 0 m/s, got {}",
                 self.speed_mps
             ));
+        }
+        if self.high.normal_force_n.is_some() != self.low.normal_force_n.is_some() {
+            return Err(
+                "give both normal forces (normal-force-high-n and normal-force-low-n) or \
+                 neither (both from the wheelset's equilibrium), not one"
+                    .into(),
+            );
         }
         Ok(())
     }
