@@ -286,6 +286,13 @@ impl Profile {
                 format_length(width)
             ))
         })?;
+        if let Some(k) = first_reversal(&pts) {
+            return Err(err(format!(
+                "point {} (y = {} m) turns back: the points of a profile must run one way in y",
+                k + 1,
+                pts[k].0
+            )));
+        }
         Self::from_points(name, kind, &pts, None)
     }
 
@@ -303,6 +310,7 @@ impl Profile {
     /// line is taken as a header; `#` starts a comment).
     pub fn from_csv_str(name: &str, kind: ProfileKind, text: &str) -> Result<Self> {
         let mut pts = Vec::new();
+        let mut lines = Vec::new();
         for (lineno, line) in text.lines().enumerate() {
             let line = line.split('#').next().unwrap_or("").trim();
             if line.is_empty() {
@@ -315,7 +323,8 @@ impl Profile {
                 .collect();
             match vals {
                 Ok(v) if v.len() >= 2 && v[0].is_finite() && v[1].is_finite() => {
-                    pts.push((v[0] * 1e-3, v[1] * 1e-3))
+                    pts.push((v[0] * 1e-3, v[1] * 1e-3));
+                    lines.push(lineno + 1);
                 }
                 _ if pts.is_empty() && lineno == 0 => continue,
                 _ => {
@@ -336,6 +345,16 @@ impl Profile {
                 format_length(width)
             ),
         })?;
+        if let Some(k) = first_reversal(&pts) {
+            return Err(VehicleError::Profile {
+                name: name.to_string(),
+                reason: format!(
+                    "line {}: y = {} mm turns back: the points of a profile must run one way in y",
+                    lines[k],
+                    pts[k].0 * 1e3
+                ),
+            });
+        }
         Self::from_points(name, kind, &pts, None)
     }
 
@@ -368,6 +387,25 @@ impl Profile {
 /// Lateral extent (m) a wheel or rail profile can have: a rail head is ≈ 70 mm wide, a wheel
 /// tread with its flange ≈ 140 mm; outside 5 mm – 1 m the length unit is wrong.
 const PROFILE_WIDTH_RANGE_M: (f64, f64) = (0.005, 1.0);
+
+/// The index of the first point where y turns back against the direction of the points
+/// before it (equal y, a vertical flank, is allowed): a profile file lists one curve, and
+/// sorting a zig-zag would silently give another shape.
+fn first_reversal(points: &[(f64, f64)]) -> Option<usize> {
+    let mut direction = 0.0;
+    for k in 1..points.len() {
+        let step = points[k].0 - points[k - 1].0;
+        if step == 0.0 {
+            continue;
+        }
+        if direction == 0.0 {
+            direction = step.signum();
+        } else if step.signum() != direction {
+            return Some(k);
+        }
+    }
+    None
+}
 
 /// The profile's lateral extent when it is outside [`PROFILE_WIDTH_RANGE_M`] (an empty
 /// profile passes: `from_points` names that).
