@@ -44,6 +44,10 @@ pub struct SolverSettings {
     pub friction_start: f64,
     /// Smallest continuation step.
     pub min_step: f64,
+    /// The time a solve may take (s): the continuation stops with an error naming this
+    /// setting when it runs longer (a curve takes milliseconds; the step rule bounds the
+    /// Newton solves to about 2/min_step × log₂(0.5/min_step), this bounds their time).
+    pub max_solve_seconds: f64,
 }
 
 impl Default for SolverSettings {
@@ -53,6 +57,7 @@ impl Default for SolverSettings {
             max_iterations: 40,
             friction_start: 10.0,
             min_step: 1.0 / 512.0,
+            max_solve_seconds: 60.0,
         }
     }
 }
@@ -430,7 +435,19 @@ impl CurvingSolver {
         let (u1, it) = self.newton(&u, &c0, mu0)?;
         u = u1;
         iterations += it;
+        let start = std::time::Instant::now();
         while t < 2.0 {
+            if start.elapsed().as_secs_f64() > self.settings.max_solve_seconds {
+                return Err(VehicleError::NoConvergence {
+                    solver: format!(
+                        "curving continuation (time limit max_solve_seconds = {} s)",
+                        self.settings.max_solve_seconds
+                    ),
+                    iterations,
+                    residual: "continuation parameter t (0–2)".into(),
+                    value: t,
+                });
+            }
             let tn = (t + dt).min(2.0);
             let (c, mu) = self.stage(curve, tn);
             match self.newton(&u, &c, mu) {
