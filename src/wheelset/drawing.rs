@@ -169,14 +169,21 @@ impl WheelTable {
 /// Reads a wheel file's text (the `[wheel]` keys at the top level or under `[wheel]`);
 /// `source` names the wheel unless the file gives `name`.
 pub fn wheel_from_toml_str(text: &str, source: &str) -> Result<WheelSection, ModelError> {
-    let parsed: toml::Table = toml::from_str(text).map_err(|e| ModelError(e.to_string()))?;
+    let one_line = |e: toml::de::Error| match e.span() {
+        Some(span) => {
+            let line = text.get(..span.start).unwrap_or(text).matches('\n').count() + 1;
+            ModelError(format!("line {line}: {}", e.message()))
+        }
+        None => ModelError(e.message().to_string()),
+    };
+    let parsed: toml::Table = toml::from_str(text).map_err(one_line)?;
     let wrapped = parsed.len() == 1 && parsed.get("wheel").is_some_and(|v| v.is_table());
     let table = if wrapped {
         toml::from_str::<WheelFile>(text).map(|f| f.wheel)
     } else {
         toml::from_str::<WheelTable>(text)
     }
-    .map_err(|e| ModelError(e.to_string()))?;
+    .map_err(one_line)?;
     table.resolve(Some(source))
 }
 
