@@ -281,9 +281,10 @@ impl Profile {
             .collect();
         check_width(&pts).map_err(|width| {
             err(format!(
-                "the profile is {} wide: check units.len.f = {len_f} (length units per metre, \
+                "the profile is {} wide: check units.len.f = {} (length units per metre, \
                  1000 for points in mm)",
-                format_length(width)
+                format_length(width),
+                short_number(len_f)
             ))
         })?;
         if let Some(k) = first_reversal(&pts) {
@@ -387,6 +388,17 @@ impl Profile {
 /// Lateral extent (m) a wheel or rail profile can have: a rail head is ≈ 70 mm wide, a wheel
 /// tread with its flange ≈ 140 mm; outside 5 mm – 1 m the length unit is wrong.
 const PROFILE_WIDTH_RANGE_M: (f64, f64) = (0.005, 1.0);
+
+/// `x` as written when it is short (1000, 0.5), else in exponent form (1e-300), so that a
+/// message never prints hundreds of digits.
+fn short_number(x: f64) -> String {
+    let plain = x.to_string();
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
+}
 
 /// The index of the first point where y turns back against the direction of the points
 /// before it (equal y, a vertical flank, is allowed): a profile file lists one curve, and
