@@ -31,6 +31,7 @@ use crate::eigen::sparse_ops::{matmat, symmetric_matmat};
 use crate::eigen::{project, real_modes_with_progress, Progress, RealModeSettings, RealModes};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
+use crate::wheelset::WheelGroup;
 
 /// Energy shares of the four components (they sum to 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -23,7 +23,7 @@ use corrugation_vehicle::Profile;
 
 use super::placement::ContactPlacement;
 use crate::fe::Material;
-use crate::wheelset::Side;
+use crate::wheelset::{Side, WheelGroup};
 
 /// Floor on the lateral relative curvature B (1/m) for near-conformal contact.
 pub const MIN_LATERAL_CURVATURE: f64 = 0.05;
@@ -49,6 +49,7 @@ pub struct WheelContactInput {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WheelContact {
     /// Which wheel.
+    #[serde(serialize_with = "crate::wheelset::serialize_side_title_case")]
     pub side: Side,
     /// The inputs.
     pub input: WheelContactInput,

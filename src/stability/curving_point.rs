@@ -25,7 +25,7 @@ use corrugation_vehicle::{curving_solver, FLANGE_ANGLE};
 
 use super::operating_point::{OperatingPoint, WheelInput};
 use super::placement::ContactPlacement;
-use crate::wheelset::Side;
+use crate::wheelset::{Side, WheelGroup};
 
 /// One wheel's stability input from its curving contact report (`side` names the wheel in
 /// errors).

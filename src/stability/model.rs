@@ -10,7 +10,7 @@ use crate::fe::point::AttachmentPoint;
 use crate::fe::Model;
 use crate::track::chn60::HEIGHT_MM;
 use crate::track::{build_track, Track};
-use crate::wheelset::{build_wheelset, Side, WheelsetMesh};
+use crate::wheelset::{build_wheelset, Side, WheelGroup, WheelsetMesh};
 
 /// Where the normal forces came from.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -86,7 +86,7 @@ pub fn contact_state(
             [high.unwrap_or(placed[0]), low.unwrap_or(placed[1])]
         }
     };
-    let beta = config.track.inclination_rad();
+    let beta = config.track.rail_inclination_rad();
     let radius = config.wheelset.wheel.rolling_radius_m;
     let material = config.wheelset.material;
     let inputs = [(Side::High, op.high), (Side::Low, op.low)];

@@ -27,7 +27,7 @@ use corrugation_vehicle::geometry::{ContactGeometry, GeometryConfig, SurfacePoin
 use corrugation_vehicle::Profile;
 
 use super::config::StabilityConfig;
-use crate::wheelset::Side;
+use crate::wheelset::{Side, WheelGroup};
 
 /// Lateral displacements of the table: ±[`DISPLACEMENT_RANGE_M`] in steps of
 /// [`DISPLACEMENT_STEP_M`].
@@ -70,7 +70,7 @@ impl ContactPlacement {
         let geometry = GeometryConfig {
             gauge_m: config.track.gauge_m,
             gauge_height_m: GAUGE_HEIGHT_M,
-            rail_inclination_rad: config.track.inclination_rad(),
+            rail_inclination_rad: config.track.rail_inclination_rad(),
             back_to_back_m: config.wheelset.back_to_back_m,
             wheel_radius_m: config.wheelset.wheel.rolling_radius_m,
         };

@@ -46,26 +46,29 @@ pub const LOW_WHEEL_GROUP: &str = "low wheel";
 /// Group of the axle.
 pub const AXLE_GROUP: &str = "axle";
 
-/// Which wheel of the wheelset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-pub enum Side {
-    /// The wheel at y > 0 (on the high, outer rail).
-    High,
-    /// The wheel at y < 0 (on the low, inner rail).
-    Low,
+/// Which wheel of the wheelset: the workspace's one side type, from the vehicle crate.
+pub use corrugation_vehicle::side::Side;
+
+/// The component group of a wheel (for the model's groups and the messages that name a wheel).
+pub trait WheelGroup {
+    /// [`HIGH_WHEEL_GROUP`] or [`LOW_WHEEL_GROUP`].
+    fn group_name(self) -> &'static str;
 }
 
-impl Side {
-    /// +1 for the high wheel, −1 for the low wheel: the sign of y on that side.
-    pub fn sign(self) -> f64 {
-        match self {
-            Side::High => 1.0,
-            Side::Low => -1.0,
-        }
-    }
+/// A side as the stability report's JSON has always written it, `"High"` or `"Low"` (the
+/// vehicle's reports write `"high"`, `"low"`).
+pub fn serialize_side_title_case<S: serde::Serializer>(
+    side: &Side,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(match side {
+        Side::High => "High",
+        Side::Low => "Low",
+    })
+}
 
-    /// The component group name.
-    pub fn group_name(self) -> &'static str {
+impl WheelGroup for Side {
+    fn group_name(self) -> &'static str {
         match self {
             Side::High => HIGH_WHEEL_GROUP,
             Side::Low => LOW_WHEEL_GROUP,

@@ -35,7 +35,7 @@ use std::path::Path;
 use quads::{boundary_edges, edge_key, simplify, smooth, split_into_quads, triangulate};
 
 use super::section::{SectionMesh, TreadContour};
-use super::{Side, WheelMesh, WheelsetSpec};
+use super::{Side, WheelGroup, WheelMesh, WheelsetSpec};
 use crate::fe::{Model, ModelError};
 
 /// Largest allowed distance (m) between the outline's own tread and the contact's tread

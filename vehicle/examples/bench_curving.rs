@@ -100,7 +100,7 @@ fn reference_values() -> serde_json::Value {
             "wheelsets": sol.state.wheelsets.iter().map(|p| [p.y, p.yaw, p.roll, p.centre_height, p.spin_excess]).collect::<Vec<_>>(),
             "bogies": sol.state.bogies,
             "car_body": [sol.state.car_body.0, sol.state.car_body.1],
-            "axle_boxes": sol.axle_boxes,
+            "axle_boxes": sol.axle_boxes.iter().map(|s| s.into_array()).collect::<Vec<_>>(),
             "points": sol.contacts.iter().map(|c| serde_json::to_value(&c.points).unwrap()).collect::<Vec<_>>(),
         });
         all.insert(

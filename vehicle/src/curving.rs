@@ -20,6 +20,7 @@
 
 use crate::error::{Result, VehicleError};
 use crate::loads::{axle_box_vertical, LoadInput};
+use crate::side::Sides;
 use crate::vehicle::{Curve, Vehicle};
 use crate::wheelset::{ContactModel, NormalContacts, Pose, WheelsetContacts};
 use nalgebra::{DMatrix, DVector};
@@ -102,9 +103,9 @@ pub struct CurvingSolution {
     pub state: CurvingState,
     /// Contacts per wheelset, leading first.
     pub contacts: Vec<WheelsetContacts>,
-    /// Axle-box (vertical, lateral) forces on each wheelset: [high, low], N; lateral positive
-    /// toward the high rail, vertical positive downward on the wheelset.
-    pub axle_boxes: Vec<[(f64, f64); 2]>,
+    /// Axle-box (vertical, lateral) forces on each wheelset, N; lateral positive toward the
+    /// high rail, vertical positive downward on the wheelset.
+    pub axle_boxes: Vec<Sides<(f64, f64)>>,
     /// Newton iterations in total.
     pub iterations: usize,
     /// Continuation steps taken.
@@ -205,7 +206,7 @@ impl CurvingSolver {
         st: &CurvingState,
         contacts: &[WheelsetContacts],
         curve: &Curve,
-    ) -> (DVector<f64>, Vec<[(f64, f64); 2]>) {
+    ) -> (DVector<f64>, Vec<Sides<(f64, f64)>>) {
         let v = &self.vehicle;
         let kappa = 1.0 / curve.radius_m;
         let (f_lat, f_n) = curve.specific_forces();
@@ -265,7 +266,7 @@ impl CurvingSolver {
             r[o + 2] = c.moment.x + bp * (fv_low - fv_high);
             r[o + 3] = c.moment.z + myaw;
             r[o + 4] = c.moment.dot(&c.axle);
-            axle_boxes.push([(fv_high, p), (fv_low, p)]);
+            axle_boxes.push(Sides::new((fv_high, p), (fv_low, p)));
         }
         for k in 0..2 {
             let mut lat = -sec[k].0 + v.bogie_mass_kg * f_lat;

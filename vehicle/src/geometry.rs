@@ -22,28 +22,7 @@
 
 use crate::error::{positive, Result, VehicleError};
 use crate::profile::{Profile, ProfileKind};
-
-/// Which side of the track.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Side {
-    /// The high (outer) rail, y > 0 side; the paper's L.
-    High,
-    /// The low (inner) rail; the paper's R.
-    Low,
-}
-
-impl Side {
-    /// σ = +1 for the high side, −1 for the low side.
-    pub fn sign(self) -> f64 {
-        match self {
-            Side::High => 1.0,
-            Side::Low => -1.0,
-        }
-    }
-    /// Both sides, high first.
-    pub const BOTH: [Side; 2] = [Side::High, Side::Low];
-}
+pub use crate::side::Side;
 
 /// How wheels and rails are placed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

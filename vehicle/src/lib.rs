@@ -16,6 +16,7 @@ pub mod loads;
 pub mod profile;
 pub mod report;
 pub mod safety;
+pub mod side;
 pub mod spline;
 pub mod vehicle;
 pub mod wheelset;

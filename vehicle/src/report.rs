@@ -5,6 +5,7 @@
 use crate::curving::CurvingSolution;
 use crate::geometry::{RigidContact, Side};
 use crate::safety::{wheel_figures, FigureSettings, WheelFigures};
+pub use crate::side::Sides;
 use crate::wheelset::ContactState;
 use serde::Serialize;
 use std::fmt::Write;
@@ -284,13 +285,6 @@ pub struct AxleBoxReport {
     pub lateral_n: f64,
 }
 
-/// High/low pair.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Sides<T> {
-    pub high: T,
-    pub low: T,
-}
-
 /// One wheelset.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WheelsetReport {
@@ -419,16 +413,10 @@ impl CurveReport {
                         high: contact_report(Side::High, &side(Side::High), w.yaw, &settings),
                         low: contact_report(Side::Low, &side(Side::Low), w.yaw, &settings),
                     },
-                    axle_box: Sides {
-                        high: AxleBoxReport {
-                            vertical_n: ab[0].0,
-                            lateral_n: ab[0].1,
-                        },
-                        low: AxleBoxReport {
-                            vertical_n: ab[1].0,
-                            lateral_n: ab[1].1,
-                        },
-                    },
+                    axle_box: ab.map(|(vertical_n, lateral_n)| AxleBoxReport {
+                        vertical_n,
+                        lateral_n,
+                    }),
                     roll_rad: w.roll,
                     flange_contact: c
                         .points
