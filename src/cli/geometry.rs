@@ -67,11 +67,7 @@ pub fn run(args: &GeometryArgs) -> CliResult {
     let config = GeometryConfig {
         gauge_m: finite("--gauge-mm", args.gauge_mm)? * 1e-3,
         gauge_height_m: finite("--gauge-height-mm", args.gauge_height_mm)? * 1e-3,
-        rail_inclination_rad: if inclination == 0.0 {
-            0.0
-        } else {
-            (1.0 / inclination).atan()
-        },
+        rail_inclination_rad: crate::track::parameters::rail_inclination_rad(inclination),
         back_to_back_m: finite("--back-to-back-mm", args.back_to_back_mm)? * 1e-3,
         wheel_radius_m: finite("--wheel-radius-mm", args.wheel_radius_mm)? * 1e-3,
     };

@@ -299,7 +299,7 @@ fn build_rail(
     section: Option<&SectionMesh>,
 ) -> Result<Rail, ModelError> {
     let field_sign = side.sign();
-    let cant = field_sign * params.inclination_rad();
+    let cant = field_sign * params.rail_inclination_rad();
     let height = HEIGHT_MM * 1e-3;
     let (s, c) = cant.sin_cos();
     let gauge_point = [

@@ -18,8 +18,10 @@ pub struct TrackParameters {
     pub sleeper_spacing_m: f64,
     /// Track gauge between the gauge points, 16 mm below the crown (m).
     pub gauge_m: f64,
-    /// Rail inclination N of 1:N (40 in the paper); 0 for upright rails.
-    pub rail_inclination: f64,
+    /// Rail inclination N of 1:N (40 in the paper); 0 for upright rails. TOML key
+    /// `rail_inclination`; [`TrackParameters::rail_inclination_rad`] is the angle.
+    #[serde(rename = "rail_inclination")]
+    pub rail_inclination_one_in_n: f64,
     /// Fastener vertical stiffness per rail seat, KRV (N/m).
     #[serde(rename = "KRV")]
     pub krv_n_per_m: f64,
@@ -66,7 +68,7 @@ impl Default for TrackParameters {
             track_length_m: 12.0,
             sleeper_spacing_m: 0.6,
             gauge_m: 1.440,
-            rail_inclination: 40.0,
+            rail_inclination_one_in_n: 40.0,
             krv_n_per_m: 7.8e7,
             krl_n_per_m: 2.947e7,
             crv_n_s_per_m: 5.0e4,
@@ -86,14 +88,22 @@ impl Default for TrackParameters {
     }
 }
 
+/// The angle β = atan(1/N) (rad) of a rail inclination 1:N, 0 for N = 0 (upright rails): the
+/// one conversion of the workspace (the track's `rail_inclination`, `geometry
+/// --rail-inclination`), toward the vehicle's `GeometryConfig::rail_inclination_rad`.
+pub fn rail_inclination_rad(one_in_n: f64) -> f64 {
+    if one_in_n == 0.0 {
+        0.0
+    } else {
+        (1.0 / one_in_n).atan()
+    }
+}
+
 impl TrackParameters {
-    /// Rail inclination angle β = atan(1/N) (rad), 0 for N = 0.
-    pub fn inclination_rad(&self) -> f64 {
-        if self.rail_inclination == 0.0 {
-            0.0
-        } else {
-            (1.0 / self.rail_inclination).atan()
-        }
+    /// Rail inclination angle β = atan(1/N) (rad) of the inclination 1:N, 0 for N = 0: the one
+    /// place where N becomes the angle (the vehicle's `rail_inclination_rad`).
+    pub fn rail_inclination_rad(&self) -> f64 {
+        rail_inclination_rad(self.rail_inclination_one_in_n)
     }
 
     /// Sleeper positions x (m): spaced evenly, symmetric about x = 0, each half a spacing
@@ -139,7 +149,7 @@ impl TrackParameters {
             ("CSV", self.csv_n_s_per_m),
             ("CSL", self.csl_n_s_per_m),
             ("pad_thickness_m", self.pad_thickness_m),
-            ("rail_inclination", self.rail_inclination),
+            ("rail_inclination", self.rail_inclination_one_in_n),
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
@@ -148,10 +158,10 @@ impl TrackParameters {
                 ));
             }
         }
-        if self.rail_inclination != 0.0 && self.rail_inclination < 1.0 {
+        if self.rail_inclination_one_in_n != 0.0 && self.rail_inclination_one_in_n < 1.0 {
             return Err(format!(
                 "rail_inclination is N of 1:N (≥ 1, or 0), got {}",
-                self.rail_inclination
+                self.rail_inclination_one_in_n
             ));
         }
         if self.support_points_per_sleeper == 0 {
