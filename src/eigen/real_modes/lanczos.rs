@@ -164,18 +164,6 @@ pub(super) struct RunLimits {
     pub deadline: (Instant, f64),
 }
 
-/// The error of an extraction that ran past its time limit, after `steps` Lanczos vectors at
-/// this shift.
-fn time_limit_error(limits: &RunLimits, steps: usize) -> EigenError {
-    let (start, limit) = limits.deadline;
-    EigenError::NotConverged {
-        detail: format!(
-            "the real-mode extraction stopped after {:.0} s at its time limit              ([solver.lanczos] max_solve_seconds = {limit}), {steps} Lanczos vectors into a              shift: raise the limit or make the model smaller",
-            start.elapsed().as_secs_f64()
-        ),
-    }
-}
-
 /// One block Lanczos run at the shift of `factor`, deflated against `locked`. Returns the
 /// converged modes in [lower, upper) whose true residual passes.
 pub(super) fn lanczos_run(
@@ -213,8 +201,17 @@ pub(super) fn lanczos_run(
     // of T costs O(m³)).
     let check_every = 10.max(2 * p);
     loop {
-        if limits.deadline.0.elapsed().as_secs_f64() > limits.deadline.1 {
-            return Err(time_limit_error(limits, basis.len()));
+        let (start, limit) = limits.deadline;
+        if start.elapsed().as_secs_f64() > limit {
+            return Err(EigenError::NotConverged {
+                detail: format!(
+                    "the real-mode extraction stopped after {:.0} s at its time limit \
+                     ([solver.lanczos] max_solve_seconds = {limit}), {} Lanczos vectors into a \
+                     shift: raise the limit or make the model smaller",
+                    start.elapsed().as_secs_f64(),
+                    basis.len()
+                ),
+            });
         }
         let p = q.ncols();
         basis.push(q.as_ref(), mq.as_ref());
@@ -556,20 +553,18 @@ fn accept(
 
 #[cfg(test)]
 mod tests {
-    use faer::sparse::{SparseColMat, Triplet};
-    use rand::SeedableRng;
-
     use super::*;
     use crate::eigen::craig_bampton::pseudo_dofs;
     use crate::eigen::factor::PencilAnalysis;
+    use faer::sparse::{SparseColMat, Triplet};
+    use rand::SeedableRng;
 
-    /// A run that starts after its time limit stops with an error naming the setting.
     #[test]
     fn a_run_past_its_time_limit_stops_with_an_error_naming_the_setting() {
         let n = 40;
         let diagonal = |d: &dyn Fn(usize) -> f64| {
             let t: Vec<_> = (0..n).map(|i| Triplet::new(i, i, d(i))).collect();
-            SparseColMat::try_new_from_triplets(n, n, &t).expect("diagonal")
+            SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
         };
         let system = SystemMatrices {
             stiffness: diagonal(&|i| 1.0 + i as f64),
@@ -578,9 +573,8 @@ mod tests {
             friction_stiffness: diagonal(&|_| 0.0),
             dofs: pseudo_dofs(n),
         };
-        let analysis = PencilAnalysis::new(&system.stiffness, &system.mass).expect("pattern");
-        let factor = analysis.factor(-0.5).expect("regular shift");
-        let locked = MBasis::with_capacity(n, 0);
+        let analysis = PencilAnalysis::new(&system.stiffness, &system.mass).unwrap();
+        let (factor, locked) = (analysis.factor(-0.5).unwrap(), MBasis::with_capacity(n, 0));
         let mut limits = RunLimits {
             want: 5,
             max_steps: 20,
@@ -595,10 +589,11 @@ mod tests {
         let run = lanczos_run(&system, &factor, &locked, &limits, &mut rng).expect("no limit");
         assert!(run.values.len() >= 5, "{:?}", run.values);
         limits.deadline = (Instant::now(), -1.0);
-        let Err(error) = lanczos_run(&system, &factor, &locked, &limits, &mut rng) else {
-            panic!("a run past its time limit must stop");
-        };
-        let message = error.to_string();
+        let run = lanczos_run(&system, &factor, &locked, &limits, &mut rng);
+        let message = run
+            .err()
+            .expect("a run past its time limit stops")
+            .to_string();
         assert!(message.contains("max_solve_seconds"), "{message}");
         assert_eq!(message.lines().count(), 1, "{message}");
     }
