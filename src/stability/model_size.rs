@@ -25,14 +25,17 @@
 //! time model were calibrated on the reference machine, 2 cores of an AMD EPYC shared with
 //! other jobs, 23 GiB, by cold runs (no mode cache) of `corrugation stability`:
 //!
-//! | model | equations | modes | measured | estimated |
+//! | model | equations built (estimated) | modes found (estimated) | measured | estimated |
 //! |---|---|---|---|---|
-//! | defaults (12 m beam track) | 21 119 | 449 | 16.2 s | 19.9 s |
-//! | 2.4 m solid track | 33 611 | 145 | 18.9 s | 15.7 s |
-//! | 36 m beam track | 22 319 | 1 211 | 243 s | 206 s |
-//! | defaults, f_extract_hz = 3 600 | 21 119 | 615 | 30.2 s | 39.4 s |
+//! | defaults (12 m beam track) | 21 119 (22 663) | 449 (447) | 16.2 s | 21.2 s |
+//! | 2.4 m solid track | 33 611 (29 703) | 145 (135) | 18.9 s | 13.3 s |
+//! | 36 m beam track | 22 319 (24 343) | 1 211 (1 227) | 243 s | 226 s |
+//! | defaults, f_extract_hz = 3 600 | 21 119 (22 663) | 615 (666) | 30.2 s | 41.8 s |
+//! | paper size: 60 m solid, substructured | 1 030 037 (588 587) | 1 767 to 1 500 Hz (1 828 to 2 250 Hz) | 23.5–50.8 min | 74 min |
 //!
-//! `tests/time_estimate.rs` keeps the first two within 0.5–2× of a run on the test machine.
+//! (the paper-size runs from docs/performance.md, on other machines). `tests/bad_config.rs`
+//! `the_time_estimate_reproduces_its_calibration_runs` keeps the first four within 0.5–2× of
+//! their measured times and the last under the default limit.
 
 use std::fmt;
 
