@@ -47,7 +47,6 @@ const CRATE_SOURCES: &[&str] = &[
 /// the test fails once an entry no longer matches a component, so a stale entry is noticed.
 const KNOWN_CIRCLES: &[&[&str]] = &[
     &["src/cli/run.rs", "src/cli/stability.rs"],
-    &["src/stability/config.rs", "src/stability/model_size.rs"],
 ];
 
 #[derive(Debug, Clone, PartialEq)]

@@ -28,6 +28,7 @@ use crate::eigen::sparse_ops::{matmat, symmetric_matmat};
 use crate::eigen::{project, Progress};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
+use crate::wheelset::WheelGroup;
 
 /// Analyses `op` under `config`; `progress` hears the real-mode extraction.
 pub fn analyse(

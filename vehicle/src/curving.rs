@@ -20,6 +20,7 @@
 
 use crate::error::{Result, VehicleError};
 use crate::loads::{axle_box_vertical, LoadInput};
+use crate::side::Sides;
 use crate::vehicle::{Curve, Vehicle};
 use crate::wheelset::{ContactModel, NormalContacts, Pose, WheelsetContacts};
 use nalgebra::{DMatrix, DVector};
@@ -44,6 +45,10 @@ pub struct SolverSettings {
     pub friction_start: f64,
     /// Smallest continuation step.
     pub min_step: f64,
+    /// The time a solve may take (s): the continuation stops with an error naming this
+    /// setting when it runs longer (a curve takes milliseconds; the step rule bounds the
+    /// Newton solves to about 2/min_step × log₂(0.5/min_step), this bounds their time).
+    pub max_solve_seconds: f64,
 }
 
 impl Default for SolverSettings {
@@ -53,6 +58,7 @@ impl Default for SolverSettings {
             max_iterations: 40,
             friction_start: 10.0,
             min_step: 1.0 / 512.0,
+            max_solve_seconds: 60.0,
         }
     }
 }
@@ -97,9 +103,9 @@ pub struct CurvingSolution {
     pub state: CurvingState,
     /// Contacts per wheelset, leading first.
     pub contacts: Vec<WheelsetContacts>,
-    /// Axle-box (vertical, lateral) forces on each wheelset: [high, low], N; lateral positive
-    /// toward the high rail, vertical positive downward on the wheelset.
-    pub axle_boxes: Vec<[(f64, f64); 2]>,
+    /// Axle-box (vertical, lateral) forces on each wheelset, N; lateral positive toward the
+    /// high rail, vertical positive downward on the wheelset.
+    pub axle_boxes: Vec<Sides<(f64, f64)>>,
     /// Newton iterations in total.
     pub iterations: usize,
     /// Continuation steps taken.
@@ -200,7 +206,7 @@ impl CurvingSolver {
         st: &CurvingState,
         contacts: &[WheelsetContacts],
         curve: &Curve,
-    ) -> (DVector<f64>, Vec<[(f64, f64); 2]>) {
+    ) -> (DVector<f64>, Vec<Sides<(f64, f64)>>) {
         let v = &self.vehicle;
         let kappa = 1.0 / curve.radius_m;
         let (f_lat, f_n) = curve.specific_forces();
@@ -260,7 +266,7 @@ impl CurvingSolver {
             r[o + 2] = c.moment.x + bp * (fv_low - fv_high);
             r[o + 3] = c.moment.z + myaw;
             r[o + 4] = c.moment.dot(&c.axle);
-            axle_boxes.push([(fv_high, p), (fv_low, p)]);
+            axle_boxes.push(Sides::new((fv_high, p), (fv_low, p)));
         }
         for k in 0..2 {
             let mut lat = -sec[k].0 + v.bogie_mass_kg * f_lat;
@@ -430,7 +436,19 @@ impl CurvingSolver {
         let (u1, it) = self.newton(&u, &c0, mu0)?;
         u = u1;
         iterations += it;
+        let start = std::time::Instant::now();
         while t < 2.0 {
+            if start.elapsed().as_secs_f64() > self.settings.max_solve_seconds {
+                return Err(VehicleError::NoConvergence {
+                    solver: format!(
+                        "curving continuation (time limit max_solve_seconds = {} s)",
+                        self.settings.max_solve_seconds
+                    ),
+                    iterations,
+                    residual: "continuation parameter t (0–2)".into(),
+                    value: t,
+                });
+            }
             let tn = (t + dt).min(2.0);
             let (c, mu) = self.stage(curve, tn);
             match self.newton(&u, &c, mu) {

@@ -281,11 +281,19 @@ impl Profile {
             .collect();
         check_width(&pts).map_err(|width| {
             err(format!(
-                "the profile is {} wide: check units.len.f = {len_f} (length units per metre, \
+                "the profile is {} wide: check units.len.f = {} (length units per metre, \
                  1000 for points in mm)",
-                format_length(width)
+                format_length(width),
+                short_number(len_f)
             ))
         })?;
+        if let Some(k) = first_reversal(&pts) {
+            return Err(err(format!(
+                "point {} (y = {} m) turns back: the points of a profile must run one way in y",
+                k + 1,
+                pts[k].0
+            )));
+        }
         Self::from_points(name, kind, &pts, None)
     }
 
@@ -303,6 +311,7 @@ impl Profile {
     /// line is taken as a header; `#` starts a comment).
     pub fn from_csv_str(name: &str, kind: ProfileKind, text: &str) -> Result<Self> {
         let mut pts = Vec::new();
+        let mut lines = Vec::new();
         for (lineno, line) in text.lines().enumerate() {
             let line = line.split('#').next().unwrap_or("").trim();
             if line.is_empty() {
@@ -315,7 +324,8 @@ impl Profile {
                 .collect();
             match vals {
                 Ok(v) if v.len() >= 2 && v[0].is_finite() && v[1].is_finite() => {
-                    pts.push((v[0] * 1e-3, v[1] * 1e-3))
+                    pts.push((v[0] * 1e-3, v[1] * 1e-3));
+                    lines.push(lineno + 1);
                 }
                 _ if pts.is_empty() && lineno == 0 => continue,
                 _ => {
@@ -336,6 +346,16 @@ impl Profile {
                 format_length(width)
             ),
         })?;
+        if let Some(k) = first_reversal(&pts) {
+            return Err(VehicleError::Profile {
+                name: name.to_string(),
+                reason: format!(
+                    "line {}: y = {} mm turns back: the points of a profile must run one way in y",
+                    lines[k],
+                    pts[k].0 * 1e3
+                ),
+            });
+        }
         Self::from_points(name, kind, &pts, None)
     }
 
@@ -368,6 +388,36 @@ impl Profile {
 /// Lateral extent (m) a wheel or rail profile can have: a rail head is ≈ 70 mm wide, a wheel
 /// tread with its flange ≈ 140 mm; outside 5 mm – 1 m the length unit is wrong.
 const PROFILE_WIDTH_RANGE_M: (f64, f64) = (0.005, 1.0);
+
+/// `x` as written when it is short (1000, 0.5), else in exponent form (1e-300), so that a
+/// message never prints hundreds of digits.
+fn short_number(x: f64) -> String {
+    let plain = x.to_string();
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The index of the first point where y turns back against the direction of the points
+/// before it (equal y, a vertical flank, is allowed): a profile file lists one curve, and
+/// sorting a zig-zag would silently give another shape.
+fn first_reversal(points: &[(f64, f64)]) -> Option<usize> {
+    let mut direction = 0.0;
+    for k in 1..points.len() {
+        let step = points[k].0 - points[k - 1].0;
+        if step == 0.0 {
+            continue;
+        }
+        if direction == 0.0 {
+            direction = step.signum();
+        } else if step.signum() != direction {
+            return Some(k);
+        }
+    }
+    None
+}
 
 /// The profile's lateral extent when it is outside [`PROFILE_WIDTH_RANGE_M`] (an empty
 /// profile passes: `from_points` names that).
