@@ -42,8 +42,8 @@ use corrugation_fmi2::{Interface, Outcome, Values};
 pub use corrugation_fmi2::Value;
 
 use crate::variables::{
-    default_config, default_operating_point, fidelity_code, fidelity_from_code, variables, Binding,
-    Causality, Variable,
+    default_config, fidelity_code, fidelity_from_code, operating_point_from_inputs, variables,
+    Binding, Causality, Input, Variable,
 };
 
 /// What one analysis produced (the shared crate's [`Outcome`]).
@@ -242,27 +242,28 @@ impl Model {
     }
 
     /// The operating point of the current inputs, every input checked.
-    pub fn operating_point(&self) -> Result<OperatingPoint, String> {
-        let mut op = default_operating_point();
+    pub fn operating_point(&self, mu: f64) -> Result<OperatingPoint, String> {
+        let mut inputs = Vec::new();
         let mut positions_given = false;
         for v in variables() {
             match (v.binding, &self.values.values[v.vr as usize]) {
-                (Binding::Input(field), Value::Real(x)) => {
+                (Binding::Input(input), Value::Real(x)) => {
                     v.bounds
                         .check(*x)
                         .map_err(|e| format!("{} = {e}", v.name))?;
-                    *field(&mut op) = *x;
+                    inputs.push((input, *x));
                 }
                 (Binding::PositionsGiven, Value::Integer(given)) => positions_given = *given == 1,
                 _ => {}
             }
         }
-        if !positions_given {
-            op.high.wheel_position_m = None;
-            op.low.wheel_position_m = None;
-        }
-        op.validate()?;
-        Ok(op)
+        let value = |input: Input| {
+            inputs
+                .iter()
+                .find(|(i, _)| *i == input)
+                .map_or(f64::NAN, |(_, x)| *x)
+        };
+        operating_point_from_inputs(value, positions_given, mu)
     }
 
     /// Analyses the current inputs and writes the outputs; re-uses the cache as the module
@@ -272,7 +273,7 @@ impl Model {
         events: &mut dyn FnMut(&str),
     ) -> Result<AnalysisOutcome, String> {
         let config = self.current_config(events)?;
-        let op = self.operating_point()?;
+        let op = self.operating_point(config.mu)?;
         let point = AnalysedPoint { config, op };
         if self.analysed.as_ref() == Some(&point) {
             events("inputs and parameters unchanged: outputs kept");
@@ -301,7 +302,7 @@ impl Model {
         self.prepared.insert(0, prepared);
         let prepared = &self.prepared[0];
         // The outputs carry shares of the unstable and the least-damped modes only.
-        let report = prepared.analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)?;
+        let report = prepared.analyse_with(op, ShareScope::UnstableAndLeastDamped)?;
         self.write_outputs(&report);
         events(&format!(
             "analysis done in {:.2} s: {} unstable of {} modes, min ξ {:.3e} at {:.1} Hz",
@@ -523,6 +524,7 @@ pub fn resolve_config_path(path: &str, resource_dir: Option<&Path>) -> PathBuf {
 mod tests {
     use super::*;
     use crate::variables::variable_by_name;
+    use corrugation::stability::operating_point::degrees;
 
     fn vr(name: &str) -> u32 {
         variable_by_name(name).unwrap().vr
@@ -560,7 +562,10 @@ mod tests {
         assert!(m.set_real(vr("fidelity"), 1.0).is_err());
         m.set_real(vr("tractionAngleHigh"), 30.0).unwrap();
         assert_eq!(m.get_real(vr("tractionAngleHigh")).unwrap(), 30.0);
-        assert_eq!(m.operating_point().unwrap().high.traction_angle_deg, 30.0);
+        assert_eq!(
+            degrees(m.operating_point(0.4).unwrap().high.traction_angle_rad),
+            30.0
+        );
         m.reset();
         assert_eq!(m.get_real(vr("tractionAngleHigh")).unwrap(), 0.0);
     }

@@ -13,9 +13,14 @@
 use std::sync::OnceLock;
 
 use corrugation::stability::coupling::contact_window;
-use corrugation::stability::{
-    Fidelity, ModeReport, OperatingPoint, StabilityConfig, StabilityReport,
+use corrugation::stability::operating_point::degrees;
+use corrugation::stability::parameters::{
+    CONTACT_ANGLE_MAX_DEG, SATURATION_RANGE, TRACTION_ANGLE_MAX_DEG, WHEEL_POSITION_MAX_M,
 };
+use corrugation::stability::{
+    ModeReport, NormalForce, OperatingPoint, StabilityConfig, StabilityReport, WheelPoint,
+};
+use corrugation::wheelset::Side;
 
 /// Number of unstable-mode output slots `mode[1]` … `mode[K]`.
 pub const K_MODES: usize = 10;
@@ -106,8 +111,8 @@ pub enum Binding {
     /// Whether the wheel contact positions are given (Integer input 0/1): 1 takes them from
     /// the `wheelPosition*` inputs, 0 places the contacts from the contact angles.
     PositionsGiven,
-    /// A Real field of the operating point.
-    Input(fn(&mut OperatingPoint) -> &mut f64),
+    /// A Real input of the operating point.
+    Input(Input),
     /// A Real output from the report; `uses_speed` when it depends on the speed input.
     OutputReal {
         /// The value in a report.
@@ -136,8 +141,8 @@ pub fn default_config() -> StabilityConfig {
 /// [`DEFAULT_NORMAL_FORCE_HIGH_N`] and [`DEFAULT_NORMAL_FORCE_LOW_N`].
 pub fn default_operating_point() -> OperatingPoint {
     let mut op = OperatingPoint::paper_fig4();
-    op.high.normal_force_n = Some(DEFAULT_NORMAL_FORCE_HIGH_N);
-    op.low.normal_force_n = Some(DEFAULT_NORMAL_FORCE_LOW_N);
+    op.high.normal_force = NormalForce::Given(DEFAULT_NORMAL_FORCE_HIGH_N);
+    op.low.normal_force = NormalForce::Given(DEFAULT_NORMAL_FORCE_LOW_N);
     op
 }
 
@@ -184,7 +189,7 @@ impl TableBuilder {
             Binding::ConfigString(field) => Some(Start::String(field(&mut self.config).clone())),
             Binding::PositionsGiven => Some(Start::Integer(0)),
             Binding::Wheel => Some(Start::String(self.config.wheelset.wheel.name.clone())),
-            Binding::Input(field) => Some(Start::Real(*field(&mut self.op))),
+            Binding::Input(input) => Some(Start::Real(input.of(&self.op))),
             Binding::OutputReal { .. } | Binding::OutputInteger(_) | Binding::Mode { .. } => None,
         };
         self.rows.push(Variable {
@@ -227,18 +232,17 @@ impl TableBuilder {
         name: &str,
         unit: Option<&'static str>,
         bounds: Bounds,
-        field: fn(&mut OperatingPoint) -> &mut f64,
+        input: Input,
         description: &str,
     ) {
-        use Causality::Input;
         self.push(
             name,
             BaseType::Real,
-            Input,
+            Causality::Input,
             Variability::Continuous,
             unit,
             bounds,
-            Binding::Input(field),
+            Binding::Input(input),
             description,
         );
     }
@@ -265,21 +269,75 @@ impl TableBuilder {
     }
 }
 
-/// The FMU's code of a fidelity (0 beam, 1 solid).
-pub fn fidelity_code(fidelity: Fidelity) -> i32 {
-    match fidelity {
-        Fidelity::Beam => 0,
-        Fidelity::Solid => 1,
+pub use corrugation::stability::parameters::{fidelity_code, fidelity_from_code};
+
+/// One Real input of the operating point, in the FMU's units (m/s, N, deg, ±1, m).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    /// `speed` (m/s).
+    Speed,
+    /// `normalForce*` (N).
+    NormalForce(Side),
+    /// `contactAngle*` (deg).
+    ContactAngle(Side),
+    /// `tractionAngle*` (deg).
+    TractionAngle(Side),
+    /// `lateralCreepSign*` (±1).
+    LateralCreepSign(Side),
+    /// `longitudinalCreepSign*` (±1).
+    LongitudinalCreepSign(Side),
+    /// `saturation*`.
+    Saturation(Side),
+    /// `wheelPosition*` (m).
+    WheelPosition(Side),
+}
+
+impl Input {
+    /// The input's value at `op` (its start value at [`default_operating_point`]).
+    pub fn of(self, op: &OperatingPoint) -> f64 {
+        match self {
+            Input::Speed => op.speed_mps,
+            Input::NormalForce(side) => op.wheel(side).normal_force.given().unwrap_or(0.0),
+            Input::ContactAngle(side) => degrees(op.wheel(side).contact_angle_rad),
+            Input::TractionAngle(side) => degrees(op.wheel(side).traction_angle_rad),
+            Input::LateralCreepSign(side) => op.wheel(side).lateral_creep.value(),
+            Input::LongitudinalCreepSign(side) => op.wheel(side).longitudinal_creep.value(),
+            Input::Saturation(side) => op.wheel(side).saturation,
+            Input::WheelPosition(side) => op.wheel(side).wheel_position_m.unwrap_or(0.0),
+        }
     }
 }
 
-/// The fidelity of an FMU code.
-pub fn fidelity_from_code(code: i32) -> Result<Fidelity, String> {
-    match code {
-        0 => Ok(Fidelity::Beam),
-        1 => Ok(Fidelity::Solid),
-        _ => Err(format!("{code} must be 0 (beam) or 1 (solid)")),
+/// The FMU inputs' constructor of the operating point: `value` gives each [`Input`] in the
+/// FMU's units; the normal forces are always given (an FMU input has no "absent"); the
+/// wheel positions are used when `positions_given`; μ is the `mu` parameter. Checked by
+/// [`OperatingPoint::validate`].
+pub fn operating_point_from_inputs(
+    value: impl Fn(Input) -> f64,
+    positions_given: bool,
+    mu: f64,
+) -> Result<OperatingPoint, String> {
+    let wheel = |side: Side| {
+        WheelPoint::from_degrees(
+            side,
+            value(Input::ContactAngle(side)),
+            value(Input::TractionAngle(side)),
+            [
+                value(Input::LateralCreepSign(side)),
+                value(Input::LongitudinalCreepSign(side)),
+            ],
+            value(Input::Saturation(side)),
+            Some(value(Input::NormalForce(side))),
+            positions_given.then(|| value(Input::WheelPosition(side))),
+        )
+    };
+    OperatingPoint {
+        high: wheel(Side::High)?,
+        low: wheel(Side::Low)?,
+        speed_mps: value(Input::Speed),
+        mu,
     }
+    .validated()
 }
 
 /// c of the least-damped mode at contact j (0 high, 1 low); 0 when the band holds no mode or
@@ -334,23 +392,28 @@ fn build_table() -> Vec<Variable> {
     t.push("railProfile", BaseType::String, Causality::Parameter, Variability::Fixed, None, Finite,
            Binding::ConfigString(|c| &mut c.rail_profile), "Rail profile of the contacts: CHN60 (built in) or a .prr/.csv file");
     // Inputs: the operating point of the leading wheelset.
-    t.input("speed", Some("m/s"), NonNegative, |o| &mut o.speed_mps, "Vehicle speed (enters only the corrugation wavelengths v/f)");
-    t.input("normalForceHigh", Some("N"), Positive, |o| o.high.normal_force_n.get_or_insert(0.0), "Normal force on the high (outer) wheel (default: wheelset equilibrium at the Fig. 4 point)");
-    t.input("normalForceLow", Some("N"), Positive, |o| o.low.normal_force_n.get_or_insert(0.0), "Normal force on the low (inner) wheel (default: wheelset equilibrium at the Fig. 4 point)");
-    t.input("contactAngleHigh", Some("deg"), Closed(0.0, 75.0), |o| &mut o.high.contact_angle_deg, "Contact angle δ of the high wheel (toward its flange side)");
-    t.input("contactAngleLow", Some("deg"), Closed(0.0, 75.0), |o| &mut o.low.contact_angle_deg, "Contact angle δ of the low wheel (toward its flange side)");
-    t.input("tractionAngleHigh", Some("deg"), Closed(0.0, 90.0), |o| &mut o.high.traction_angle_deg, "Traction angle α of the high wheel's saturated creep force (0 lateral, 90 longitudinal)");
-    t.input("tractionAngleLow", Some("deg"), Closed(0.0, 90.0), |o| &mut o.low.traction_angle_deg, "Traction angle α of the low wheel's saturated creep force (0 lateral, 90 longitudinal)");
-    t.input("lateralCreepSignHigh", None, Sign, |o| &mut o.high.lateral_creep_sign, "Lateral creep sign of the high wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
-    t.input("lateralCreepSignLow", None, Sign, |o| &mut o.low.lateral_creep_sign, "Lateral creep sign of the low wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
-    t.input("saturationHigh", None, LeftOpen(0.0, 1.0), |o| &mut o.high.saturation, "Creep saturation |F|/(μN) of the high wheel (1 = saturated)");
-    t.input("saturationLow", None, LeftOpen(0.0, 1.0), |o| &mut o.low.saturation, "Creep saturation |F|/(μN) of the low wheel (1 = saturated)");
-    t.input("longitudinalCreepSignHigh", None, Sign, |o| &mut o.high.longitudinal_creep_sign, "Longitudinal creep sign of the high wheel (+1 along the direction of travel); matters only for α > 0");
-    t.input("longitudinalCreepSignLow", None, Sign, |o| &mut o.low.longitudinal_creep_sign, "Longitudinal creep sign of the low wheel (+1 along the direction of travel); matters only for α > 0");
+    let (h, l) = (Side::High, Side::Low);
+    let angle = Closed(0.0, CONTACT_ANGLE_MAX_DEG);
+    let traction = Closed(0.0, TRACTION_ANGLE_MAX_DEG);
+    let saturation = Closed(*SATURATION_RANGE.start(), *SATURATION_RANGE.end());
+    let position = Closed(-WHEEL_POSITION_MAX_M, WHEEL_POSITION_MAX_M);
+    t.input("speed", Some("m/s"), NonNegative, Input::Speed, "Vehicle speed (enters only the corrugation wavelengths v/f)");
+    t.input("normalForceHigh", Some("N"), Positive, Input::NormalForce(h), "Normal force on the high (outer) wheel (start value: wheelset equilibrium at the Fig. 4 point)");
+    t.input("normalForceLow", Some("N"), Positive, Input::NormalForce(l), "Normal force on the low (inner) wheel (start value: wheelset equilibrium at the Fig. 4 point)");
+    t.input("contactAngleHigh", Some("deg"), angle, Input::ContactAngle(h), "Contact angle δ of the high wheel (toward its flange side)");
+    t.input("contactAngleLow", Some("deg"), angle, Input::ContactAngle(l), "Contact angle δ of the low wheel (toward its flange side)");
+    t.input("tractionAngleHigh", Some("deg"), traction, Input::TractionAngle(h), "Traction angle α of the high wheel's saturated creep force (0 lateral, 90 longitudinal)");
+    t.input("tractionAngleLow", Some("deg"), traction, Input::TractionAngle(l), "Traction angle α of the low wheel's saturated creep force (0 lateral, 90 longitudinal)");
+    t.input("lateralCreepSignHigh", None, Sign, Input::LateralCreepSign(h), "Lateral creep sign of the high wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
+    t.input("lateralCreepSignLow", None, Sign, Input::LateralCreepSign(l), "Lateral creep sign of the low wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
+    t.input("saturationHigh", None, saturation, Input::Saturation(h), "Creep saturation |F|/(μN) of the high wheel (1 = saturated)");
+    t.input("saturationLow", None, saturation, Input::Saturation(l), "Creep saturation |F|/(μN) of the low wheel (1 = saturated)");
+    t.input("longitudinalCreepSignHigh", None, Sign, Input::LongitudinalCreepSign(h), "Longitudinal creep sign of the high wheel (+1 along the direction of travel); matters only for α > 0");
+    t.input("longitudinalCreepSignLow", None, Sign, Input::LongitudinalCreepSign(l), "Longitudinal creep sign of the low wheel (+1 along the direction of travel); matters only for α > 0");
     t.push("contactPositionsGiven", BaseType::Integer, Causality::Input, Variability::Discrete, None, Closed(0.0, 1.0),
            Binding::PositionsGiven, "1: the wheel contacts sit at wheelPositionHigh/wheelPositionLow (the curving's contact points); 0: where one lateral displacement of the wheelset gives both contact angles");
-    t.input("wheelPositionHigh", Some("m"), Closed(-0.08, 0.08), |o| o.high.wheel_position_m.get_or_insert(0.0), "The high wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)");
-    t.input("wheelPositionLow", Some("m"), Closed(-0.08, 0.08), |o| o.low.wheel_position_m.get_or_insert(0.0), "The low wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)");
+    t.input("wheelPositionHigh", Some("m"), position, Input::WheelPosition(h), "The high wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)");
+    t.input("wheelPositionLow", Some("m"), position, Input::WheelPosition(l), "The low wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)");
     // Outputs.
     t.push("nUnstable", BaseType::Integer, Causality::Output, Variability::Discrete, None, Finite,
            Binding::OutputInteger(|r| r.n_unstable as i32), "Number of unstable modes (ξ < −1e−6) in [fMin, fMax]");

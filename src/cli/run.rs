@@ -261,7 +261,7 @@ pub fn report_and_library(
     }
     let mut seconds = BTreeMap::new();
     let t = Instant::now();
-    let (op, curving) = curve_operating_point(&vehicle, &curve).map_err(CliError)?;
+    let (op, curving) = curve_operating_point(&vehicle, &curve, config.mu).map_err(CliError)?;
     seconds.insert("curving".to_string(), t.elapsed().as_secs_f64());
     let contact_positions = check_contact_positions(&config, &op, &curving).map_err(CliError)?;
 
@@ -282,7 +282,7 @@ pub fn report_and_library(
         None if library => {
             let mut progress = progress_on_stderr(Instant::now());
             let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-            let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
+            let report = prepared.analyse(&op).map_err(CliError)?;
             super::end_progress_line();
             let outcome = StabilityOutcome::from_report(report.clone());
             library_run = Some(LibraryRun { prepared, report });
@@ -317,7 +317,7 @@ pub fn report_and_library(
         }
         let mut progress = progress_on_stderr(Instant::now());
         let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-        let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
+        let report = prepared.analyse(&op).map_err(CliError)?;
         library_run = Some(LibraryRun { prepared, report });
         seconds.insert("page_library".to_string(), t.elapsed().as_secs_f64());
     }
@@ -465,11 +465,11 @@ pub fn text(r: &RunReport) -> String {
         let _ = writeln!(
             out,
             "  {side:<4} wheel: δ {:6.2}°  N {:7.2} kN  α {:5.1}°  lateral sign {}  longitudinal sign {}  saturation {:.3}",
-            w.contact_angle_deg,
-            w.normal_force_n.unwrap_or(f64::NAN) / 1e3,
-            w.traction_angle_deg,
-            sign(w.lateral_creep_sign),
-            sign(w.longitudinal_creep_sign),
+            w.contact_angle_rad.to_degrees(),
+            w.normal_force.given().unwrap_or(f64::NAN) / 1e3,
+            w.traction_angle_rad.to_degrees(),
+            sign(w.lateral_creep.value()),
+            sign(w.longitudinal_creep.value()),
             w.saturation
         );
     }

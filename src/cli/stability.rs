@@ -6,9 +6,10 @@ use crate::stability::model_size::ModelSizeEstimate;
 use crate::stability::vtk::mode_shape_vtk;
 use crate::stability::{
     Fidelity, OperatingPoint, PreparedAnalysis, Shares, StabilityConfig, StabilityReport,
-    WheelInput,
+    WheelPoint,
 };
 use crate::wheelset::resolve_wheel;
+use crate::wheelset::Side;
 use clap::Args;
 
 use super::{finite, to_json, write_file, CliError, CliResult};
@@ -206,65 +207,11 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         }
         return Ok(());
     }
-    let traction = |flag: &str, own: Option<f64>| -> Result<f64, CliError> {
-        match own {
-            Some(alpha) => finite(flag, alpha),
-            None => finite("--traction-angle-deg", args.traction_angle_deg),
-        }
-    };
-    let wheel = |side: &str,
-                 delta: f64,
-                 alpha: Option<f64>,
-                 signs: (f64, f64),
-                 saturation: f64,
-                 n: Option<f64>,
-                 position_mm: Option<f64>|
-     -> Result<WheelInput, CliError> {
-        Ok(WheelInput {
-            contact_angle_deg: finite(&format!("--contact-angle-{side}-deg"), delta)?,
-            traction_angle_deg: traction(&format!("--traction-angle-{side}-deg"), alpha)?,
-            lateral_creep_sign: signs.0,
-            longitudinal_creep_sign: signs.1,
-            saturation: finite(&format!("--saturation-{side}"), saturation)?,
-            normal_force_n: n
-                .map(|n| finite(&format!("--normal-force-{side}-n"), n))
-                .transpose()?,
-            wheel_position_m: position_mm
-                .map(|s| finite(&format!("--wheel-position-{side}-mm"), s).map(|s| s * 1e-3))
-                .transpose()?,
-        })
-    };
-    let op = OperatingPoint {
-        high: wheel(
-            "high",
-            args.contact_angle_high_deg,
-            args.traction_angle_high_deg,
-            (
-                args.lateral_creep_sign_high,
-                args.longitudinal_creep_sign_high,
-            ),
-            args.saturation_high,
-            args.normal_force_high_n,
-            args.wheel_position_high_mm,
-        )?,
-        low: wheel(
-            "low",
-            args.contact_angle_low_deg,
-            args.traction_angle_low_deg,
-            (
-                args.lateral_creep_sign_low,
-                args.longitudinal_creep_sign_low,
-            ),
-            args.saturation_low,
-            args.normal_force_low_n,
-            args.wheel_position_low_mm,
-        )?,
-        speed_mps: finite("--speed-kmh", args.speed_kmh)? / 3.6,
-    };
+    let op = operating_point(args, config.mu)?;
     let started = std::time::Instant::now();
     let mut progress = progress_on_stderr(started);
     let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-    let report = prepared.analyse(config.mu, &op).map_err(CliError)?;
+    let report = prepared.analyse(&op).map_err(CliError)?;
     if let Some(dir) = &args.vtk {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
@@ -294,6 +241,75 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     Ok(())
 }
 
+/// The operating point of the flags, at friction coefficient `mu`: each value checked for
+/// being finite here (naming its flag), the ranges by [`OperatingPoint::validate`]; the
+/// traction angles by [`OperatingPoint::set_traction_angles`] (`--traction-angle-deg` for
+/// both wheels, a wheel's own flag over it).
+pub fn operating_point(args: &StabilityArgs, mu: f64) -> Result<OperatingPoint, CliError> {
+    let wheel = |side: Side,
+                 delta: f64,
+                 signs: [f64; 2],
+                 saturation: f64,
+                 n: Option<f64>,
+                 position_mm: Option<f64>|
+     -> Result<WheelPoint, CliError> {
+        let name = if side == Side::High { "high" } else { "low" };
+        let n = n
+            .map(|n| finite(&format!("--normal-force-{name}-n"), n))
+            .transpose()?;
+        let position_m = position_mm
+            .map(|s| finite(&format!("--wheel-position-{name}-mm"), s).map(|s| s * 1e-3))
+            .transpose()?;
+        WheelPoint::from_degrees(
+            side,
+            finite(&format!("--contact-angle-{name}-deg"), delta)?,
+            0.0,
+            signs,
+            finite(&format!("--saturation-{name}"), saturation)?,
+            n,
+            position_m,
+        )
+        .map_err(CliError)
+    };
+    let traction = |flag: &str, alpha: Option<f64>| {
+        alpha
+            .map(|a| finite(flag, a).map(f64::to_radians))
+            .transpose()
+    };
+    let mut op = OperatingPoint {
+        high: wheel(
+            Side::High,
+            args.contact_angle_high_deg,
+            [
+                args.lateral_creep_sign_high,
+                args.longitudinal_creep_sign_high,
+            ],
+            args.saturation_high,
+            args.normal_force_high_n,
+            args.wheel_position_high_mm,
+        )?,
+        low: wheel(
+            Side::Low,
+            args.contact_angle_low_deg,
+            [
+                args.lateral_creep_sign_low,
+                args.longitudinal_creep_sign_low,
+            ],
+            args.saturation_low,
+            args.normal_force_low_n,
+            args.wheel_position_low_mm,
+        )?,
+        speed_mps: finite("--speed-kmh", args.speed_kmh)? / 3.6,
+        mu,
+    };
+    op.set_traction_angles(
+        traction("--traction-angle-deg", Some(args.traction_angle_deg))?,
+        traction("--traction-angle-high-deg", args.traction_angle_high_deg)?,
+        traction("--traction-angle-low-deg", args.traction_angle_low_deg)?,
+    );
+    op.validated().map_err(CliError)
+}
+
 /// The human-readable report.
 pub fn table(r: &StabilityReport) -> String {
     use std::fmt::Write as _;
@@ -305,11 +321,11 @@ pub fn table(r: &StabilityReport) -> String {
             out,
             "  {:<4} wheel: δ {:6.2}°  N {:7.1} kN  k_n {:.3e} N/m  α {:4.1}°  lateral sign {:+}  rail offset {:+.1} mm",
             format!("{:?}", c.side).to_lowercase(),
-            c.input.contact_angle_deg,
+            c.input.contact_angle_deg(),
             c.input.normal_force_n / 1e3,
             c.normal_stiffness_n_per_m,
-            c.input.traction_angle_deg,
-            c.input.lateral_creep_sign,
+            c.input.traction_angle_deg(),
+            c.input.wheel.lateral_creep.value(),
             c.rail_offset_m * 1e3
         );
     }

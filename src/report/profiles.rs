@@ -36,7 +36,7 @@ impl ContactMark {
         ContactMark {
             wheel_m: contact.wheel_offset_m,
             rail_m: contact.rail_offset_m,
-            angle_deg: contact.input.contact_angle_deg,
+            angle_deg: contact.input.contact_angle_deg(),
         }
     }
 }

@@ -85,12 +85,12 @@ pub(super) fn contacts_table(contacts: &[WheelContact; 2]) -> String {
             let i = &c.input;
             vec![
                 format!("{:?}", c.side).to_lowercase(),
-                num(i.contact_angle_deg, 2),
+                num(i.contact_angle_deg(), 2),
                 num(i.normal_force_n / 1e3, 2),
-                num(i.traction_angle_deg, 1),
-                num(i.lateral_creep_sign, 0),
-                num(i.longitudinal_creep_sign, 0),
-                num(i.saturation, 3),
+                num(i.traction_angle_deg(), 1),
+                num(i.wheel.lateral_creep.value(), 0),
+                num(i.wheel.longitudinal_creep.value(), 0),
+                num(i.wheel.saturation, 3),
                 num(c.wheel_offset_m * 1e3, 2),
                 num(c.rail_offset_m * 1e3, 2),
                 format!("{:.3e}", c.normal_stiffness_n_per_m),

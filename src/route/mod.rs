@@ -117,7 +117,7 @@ impl Route {
         let solver = corrugation_vehicle::curving_solver(&input.vehicle, &input.curve)
             .map_err(|e| format!("curving: {e}"))?;
         let (op, report) =
-            crate::stability::curving_point::operating_point_on(&solver, &input.curve)?;
+            crate::stability::curving_point::operating_point_on(&solver, &input.curve, config.mu)?;
         let curving = LeadingCurving::of(&report).ok_or("the curving report has no wheelsets")?;
         Ok(Resolved {
             config,
@@ -255,36 +255,21 @@ impl CsvStudy for Route {
                         .collect();
                     key.push(json.len() as u64);
                     for w in [r.op.high, r.op.low] {
-                        key.push(w.contact_angle_deg.to_bits());
+                        key.push(w.contact_angle_rad.to_bits());
                         key.push(w.wheel_position_m.unwrap_or(f64::NAN).to_bits());
                     }
                     curving.push(Some(r.curving));
-                    (
-                        PlannedPoint {
-                            op: Ok(r.op),
-                            mu: r.config.mu,
-                        },
-                        key,
-                        Some(r.config.clone()),
-                    )
+                    (PlannedPoint { op: Ok(r.op) }, key, Some(r.config.clone()))
                 }
                 Some(Err(e)) => {
                     curving.push(None);
-                    (
-                        PlannedPoint {
-                            op: Err(e.clone()),
-                            mu: 0.0,
-                        },
-                        Vec::new(),
-                        None,
-                    )
+                    (PlannedPoint { op: Err(e.clone()) }, Vec::new(), None)
                 }
                 None => {
                     curving.push(None);
                     (
                         PlannedPoint {
                             op: Err("done".into()),
-                            mu: 0.0,
                         },
                         Vec::new(),
                         None,

@@ -25,8 +25,10 @@ use crate::stability::analysis::SolveSummary;
 use crate::stability::contact::WheelContact;
 use crate::stability::coupling::{self, CouplingReport};
 use crate::stability::curving_point::ContactPositionCheck;
+use crate::stability::operating_point::degrees;
 use crate::stability::{
-    Fidelity, ModeReport, OperatingPoint, PreparedAnalysis, StabilityConfig, StabilityReport,
+    Fidelity, ModeReport, NormalForce, OperatingPoint, PreparedAnalysis, StabilityConfig,
+    StabilityReport,
 };
 pub use verdict::{verdict, ProneBasis, Verdict, VerdictInput};
 
@@ -163,7 +165,7 @@ pub fn analyse_in_process(
     progress: &mut dyn FnMut(Progress),
 ) -> Result<StabilityOutcome, String> {
     let prepared = PreparedAnalysis::new(config, op, progress)?;
-    let report = prepared.analyse(config.mu, op)?;
+    let report = prepared.analyse(op)?;
     Ok(StabilityOutcome::from_report(report))
 }
 
@@ -197,13 +199,7 @@ pub struct FmuInfo {
     pub mode_slots: usize,
 }
 
-/// The FMU's code of a fidelity (its `fidelity` parameter: 0 beam, 1 solid).
-pub fn fidelity_code(fidelity: Fidelity) -> i32 {
-    match fidelity {
-        Fidelity::Beam => 0,
-        Fidelity::Solid => 1,
-    }
-}
+pub use crate::stability::parameters::fidelity_code;
 
 /// The FMU route: opens `request.fmu` with our FMI 2.0 host, instantiates it accepting
 /// fmi2Warning (whose log lines become the outcome's warnings), sets `configFile`, `mu` and
@@ -233,21 +229,28 @@ pub fn analyse_with_fmu(
         generation_tool: description.generation_tool.clone(),
         mode_slots,
     };
-    let normal = |n: Option<f64>, side: &str| {
-        n.ok_or_else(|| format!("the FMU needs the {side} wheel's normal force"))
+    let normal = |n: NormalForce, side: &str| {
+        n.given()
+            .ok_or_else(|| format!("the FMU needs the {side} wheel's normal force"))
     };
     let inputs = [
         ("speed", op.speed_mps),
-        ("normalForceHigh", normal(op.high.normal_force_n, "high")?),
-        ("normalForceLow", normal(op.low.normal_force_n, "low")?),
-        ("contactAngleHigh", op.high.contact_angle_deg),
-        ("contactAngleLow", op.low.contact_angle_deg),
-        ("tractionAngleHigh", op.high.traction_angle_deg),
-        ("tractionAngleLow", op.low.traction_angle_deg),
-        ("lateralCreepSignHigh", op.high.lateral_creep_sign),
-        ("lateralCreepSignLow", op.low.lateral_creep_sign),
-        ("longitudinalCreepSignHigh", op.high.longitudinal_creep_sign),
-        ("longitudinalCreepSignLow", op.low.longitudinal_creep_sign),
+        ("normalForceHigh", normal(op.high.normal_force, "high")?),
+        ("normalForceLow", normal(op.low.normal_force, "low")?),
+        ("contactAngleHigh", degrees(op.high.contact_angle_rad)),
+        ("contactAngleLow", degrees(op.low.contact_angle_rad)),
+        ("tractionAngleHigh", degrees(op.high.traction_angle_rad)),
+        ("tractionAngleLow", degrees(op.low.traction_angle_rad)),
+        ("lateralCreepSignHigh", op.high.lateral_creep.value()),
+        ("lateralCreepSignLow", op.low.lateral_creep.value()),
+        (
+            "longitudinalCreepSignHigh",
+            op.high.longitudinal_creep.value(),
+        ),
+        (
+            "longitudinalCreepSignLow",
+            op.low.longitudinal_creep.value(),
+        ),
         ("saturationHigh", op.high.saturation),
         ("saturationLow", op.low.saturation),
     ];

@@ -15,10 +15,10 @@ use super::config::{ComplexModeMethod, RealModeMethod, StabilityConfig};
 use super::contact::WheelContact;
 use super::coupling::{coupling_report, CouplingReport};
 use super::model::{
-    build_stability_model, contact_points, contact_state, ContactPoints, NormalForceSource,
-    StabilityModel,
+    build_stability_model, contact_points, contact_state, ContactPoints, ContactState,
+    NormalForceSource, StabilityModel,
 };
-use super::operating_point::{OperatingPoint, WheelInput};
+use super::operating_point::{OperatingPoint, WheelPoint};
 use super::shares::{component_energies, component_mass_matrices, mode_report, share_groups};
 use super::substructured::{substructured_modes, SubstructureSummary, SubstructuredModel};
 use super::synthesis::{
@@ -163,7 +163,7 @@ pub fn analyse(
     op: &OperatingPoint,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<StabilityReport, String> {
-    PreparedAnalysis::new(config, op, progress)?.analyse(config.mu, op)
+    PreparedAnalysis::new(config, op, progress)?.analyse(op)
 }
 
 /// The part of an analysis that depends only on the configuration and the mesh nodes the
@@ -371,9 +371,9 @@ impl PreparedAnalysis {
             return false;
         }
         if self.residual_modes == 0 {
-            let same = |c: &WheelContact, w: &WheelInput| {
-                c.input.contact_angle_deg == w.contact_angle_deg
-                    && w.normal_force_n == Some(c.input.normal_force_n)
+            let same = |c: &WheelContact, w: &WheelPoint| {
+                c.input.wheel.contact_angle_rad == w.contact_angle_rad
+                    && w.normal_force.given() == Some(c.input.normal_force_n)
             };
             return same(&self.built.contacts[0], &op.high)
                 && same(&self.built.contacts[1], &op.low);
@@ -403,13 +403,14 @@ impl PreparedAnalysis {
         wheel_y_m: f64,
     ) -> Result<Option<ContactPoints>, String> {
         let prepared = &self.built.contacts[j];
-        if contact.input.contact_angle_deg == prepared.input.contact_angle_deg {
+        if contact.input.wheel.contact_angle_rad == prepared.input.wheel.contact_angle_rad {
             return Ok(None);
         }
         let name = contact.side.group_name();
         let angles = format!(
             "the contact angle {}° differs from the prepared {}°",
-            contact.input.contact_angle_deg, prepared.input.contact_angle_deg
+            contact.input.contact_angle_deg(),
+            prepared.input.contact_angle_deg()
         );
         if self.residual_modes == 0 {
             return Err(format!(
@@ -436,36 +437,42 @@ impl PreparedAnalysis {
         Ok(Some(points))
     }
 
-    /// Analyses the friction state of `op` (traction angles, signs, saturation), its normal
-    /// forces (given, or from the equilibrium at `mu`) and contact angles with friction
-    /// coefficient `mu` on the prepared modes. A contact angle may differ from the prepared
-    /// one as long as the contact stays on the mesh nodes it was prepared on
-    /// ([`Self::reusable_for`]).
-    pub fn analyse(&self, mu: f64, op: &OperatingPoint) -> Result<StabilityReport, String> {
-        self.analyse_with(mu, op, ShareScope::AllModes)
+    /// Analyses the friction state of `op` (μ, traction angles, signs, saturation), its normal
+    /// forces (given, or from the equilibrium at its μ) and contact angles on the prepared
+    /// modes. A contact angle may differ from the prepared one as long as the contact stays on
+    /// the mesh nodes it was prepared on ([`Self::reusable_for`]).
+    pub fn analyse(&self, op: &OperatingPoint) -> Result<StabilityReport, String> {
+        self.analyse_with(op, ShareScope::AllModes)
     }
 
     /// [`Self::analyse`] with energy shares for the modes of `scope` only.
     pub fn analyse_with(
         &self,
-        mu: f64,
         op: &OperatingPoint,
         scope: ShareScope,
     ) -> Result<StabilityReport, String> {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(format!("mu must be finite and ≥ 0, got {mu}"));
-        }
+        op.validate()?;
+        let mu = op.mu;
         let t = Instant::now();
         let phi = &self.basis;
         let mut config = self.config.clone();
         config.mu = mu;
-        let state = contact_state(
-            &config,
-            &self.built.placement,
-            op,
-            &self.built.track,
-            self.built.wheelset.total_mass_kg,
-        )?;
+        // The point the model was built for is resolved already.
+        let state = if *op == self.built.operating_point {
+            ContactState {
+                contacts: self.built.contacts,
+                normal_force_source: self.built.normal_force_source,
+                wheel_y_m: self.built.wheel_y_m,
+            }
+        } else {
+            contact_state(
+                &config,
+                &self.built.placement,
+                op,
+                &self.built.track,
+                self.built.wheelset.total_mass_kg,
+            )?
+        };
         let contacts = state.contacts;
         let mut forces = Vec::with_capacity(2);
         let mut moved_normals = Vec::with_capacity(2);
@@ -497,7 +504,7 @@ impl PreparedAnalysis {
             .zip(&contacts)
             .zip(&moved_normals)
             .map(|((creep_force, contact), moved)| ContactTerm {
-                friction_coefficient: contact.input.saturation
+                friction_coefficient: contact.input.wheel.saturation
                     * mu
                     * contact.normal_stiffness_n_per_m,
                 creep_force,

@@ -21,6 +21,7 @@
 use corrugation_vehicle::hertz::{contact_modulus, hertz};
 use corrugation_vehicle::Profile;
 
+use super::operating_point::{degrees, Sign, WheelPoint};
 use super::placement::ContactPlacement;
 use crate::fe::Material;
 use crate::wheelset::Side;
@@ -28,21 +29,51 @@ use crate::wheelset::Side;
 /// Floor on the lateral relative curvature B (1/m) for near-conformal contact.
 pub const MIN_LATERAL_CURVATURE: f64 = 0.05;
 
-/// The inputs that define one wheel's contact.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct WheelContactInput {
-    /// Contact angle δ (deg), 0–75.
-    pub contact_angle_deg: f64,
-    /// Normal force N (N), > 0.
+/// What one wheel's contact is built from: the wheel of the operating point and its normal
+/// force, given or resolved from the equilibrium (N). Reported with the keys
+/// `contact_angle_deg`, `normal_force_n`, `traction_angle_deg`, `lateral_creep_sign`,
+/// `longitudinal_creep_sign`, `saturation`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactInput {
+    /// The wheel of the operating point.
+    pub wheel: WheelPoint,
+    /// Its normal force N (N), > 0.
     pub normal_force_n: f64,
-    /// Traction angle α (deg), 0 lateral … 90 longitudinal.
-    pub traction_angle_deg: f64,
-    /// Sign of the lateral creep force on the wheel (+1 toward the high rail).
-    pub lateral_creep_sign: f64,
-    /// Sign of the longitudinal creep force on the wheel (+1 along +x).
-    pub longitudinal_creep_sign: f64,
-    /// Saturation |F|/(μN), 1 for fully saturated creep.
-    pub saturation: f64,
+}
+
+impl ContactInput {
+    /// Contact angle δ (deg), for reports.
+    pub fn contact_angle_deg(&self) -> f64 {
+        degrees(self.wheel.contact_angle_rad)
+    }
+
+    /// Traction angle α (deg), for reports.
+    pub fn traction_angle_deg(&self) -> f64 {
+        degrees(self.wheel.traction_angle_rad)
+    }
+}
+
+impl serde::Serialize for ContactInput {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(serde::Serialize)]
+        struct Json {
+            contact_angle_deg: f64,
+            normal_force_n: f64,
+            traction_angle_deg: f64,
+            lateral_creep_sign: Sign,
+            longitudinal_creep_sign: Sign,
+            saturation: f64,
+        }
+        Json {
+            contact_angle_deg: self.contact_angle_deg(),
+            normal_force_n: self.normal_force_n,
+            traction_angle_deg: self.traction_angle_deg(),
+            lateral_creep_sign: self.wheel.lateral_creep,
+            longitudinal_creep_sign: self.wheel.longitudinal_creep,
+            saturation: self.wheel.saturation,
+        }
+        .serialize(s)
+    }
 }
 
 /// One wheel's linearised contact.
@@ -51,7 +82,7 @@ pub struct WheelContact {
     /// Which wheel.
     pub side: Side,
     /// The inputs.
-    pub input: WheelContactInput,
+    pub input: ContactInput,
     /// Lateral offset of the contact on the rail profile from its crown
     /// ([`ContactPlacement::rail_crown_m`]), toward the field (m).
     pub rail_offset_m: f64,
@@ -71,53 +102,6 @@ pub struct WheelContact {
     pub normal: [f64; 3],
     /// Direction t of the creep force on the wheel.
     pub creep_direction: [f64; 3],
-}
-
-impl WheelContactInput {
-    /// Checks the ranges, naming the bad value.
-    pub fn validate(&self, side: Side) -> Result<(), String> {
-        let name = side.group_name();
-        let checks = [
-            (
-                self.contact_angle_deg.is_finite()
-                    && (0.0..=75.0).contains(&self.contact_angle_deg),
-                "contact angle must lie in 0–75°",
-                self.contact_angle_deg,
-            ),
-            (
-                self.normal_force_n.is_finite() && self.normal_force_n > 0.0,
-                "normal force must be > 0 N",
-                self.normal_force_n,
-            ),
-            (
-                self.traction_angle_deg.is_finite()
-                    && (0.0..=90.0).contains(&self.traction_angle_deg),
-                "traction angle must lie in 0–90°",
-                self.traction_angle_deg,
-            ),
-            (
-                self.lateral_creep_sign == 1.0 || self.lateral_creep_sign == -1.0,
-                "lateral creep sign must be +1 or -1",
-                self.lateral_creep_sign,
-            ),
-            (
-                self.longitudinal_creep_sign == 1.0 || self.longitudinal_creep_sign == -1.0,
-                "longitudinal creep sign must be +1 or -1",
-                self.longitudinal_creep_sign,
-            ),
-            (
-                self.saturation.is_finite() && (0.0..=1.0).contains(&self.saturation),
-                "saturation must lie in 0–1",
-                self.saturation,
-            ),
-        ];
-        for (ok, what, value) in checks {
-            if !ok {
-                return Err(format!("{name}: {what}, got {value}"));
-            }
-        }
-        Ok(())
-    }
 }
 
 /// Solves g(s) = 0 on [a, b] for a g that changes sign there (bisection to 1e−10 m).
@@ -188,66 +172,144 @@ fn given_wheel_position(
     Ok(s)
 }
 
-/// Locates and linearises one wheel's contact, its wheel point at `wheel_position_m` on the
-/// wheel profile (the curving's, or [`ContactPlacement::place`]'s; checked against δ).
+/// One wheel's contact geometry: everything of [`WheelContact`] but the normal force and
+/// the Hertz patch, which do not move the contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactGeometry {
+    /// Which wheel.
+    pub side: Side,
+    /// The wheel of the operating point.
+    pub wheel: WheelPoint,
+    /// Lateral offset of the contact on the rail profile from its crown, toward the field (m).
+    pub rail_offset_m: f64,
+    /// Depth of the contact below the rail crown (m).
+    pub rail_depth_m: f64,
+    /// Lateral offset of the contact on the wheel from the tread datum, toward the field (m).
+    pub wheel_offset_m: f64,
+    /// Rolling radius at the contact (m).
+    pub rolling_radius_m: f64,
+    /// Lateral curvatures of rail and wheel at the contact (1/m, convex positive).
+    pub lateral_curvatures_per_m: [f64; 2],
+    /// Contact normal n, rail → wheel.
+    pub normal: [f64; 3],
+    /// Direction t of the creep force on the wheel.
+    pub creep_direction: [f64; 3],
+}
+
+/// Locates one wheel's contact, its wheel point at `wheel_position_m` on the wheel profile
+/// (the curving's, or [`ContactPlacement::place`]'s; checked against δ), its rail point where
+/// −dz_r/ds = tan(δ − β) (β = `inclination_rad`).
+pub fn contact_geometry(
+    side: Side,
+    wheel_point: &WheelPoint,
+    wheel_position_m: f64,
+    placement: &ContactPlacement,
+    nominal_radius_m: f64,
+    inclination_rad: f64,
+) -> Result<ContactGeometry, String> {
+    wheel_point.validate(side)?;
+    let (wheel, rail) = (&placement.wheel, &placement.rail);
+    let delta = wheel_point.contact_angle_rad;
+    let delta_deg = delta.to_degrees();
+    let name = side.group_name();
+    let (rail_min, rail_max) = rail.s_range();
+    let rail_slope_target = (delta - inclination_rad).tan();
+    let rail_s = first_root(|s| -rail.eval(s).1 - rail_slope_target, rail_max, rail_min)
+        .ok_or_else(|| {
+            format!("{name}: no point of the rail head has a {delta_deg:.2}° contact angle")
+        })?;
+    let wheel_s = given_wheel_position(wheel, wheel_position_m, delta_deg, name)?;
+    let (rail_z, rail_d1, rail_d2) = rail.eval(rail_s);
+    let crown = placement.rail_crown_m;
+    let (wheel_z, wheel_d1, wheel_d2) = wheel.eval(wheel_s);
+    let kappa_rail = rail_d2 / (1.0 + rail_d1 * rail_d1).powf(1.5);
+    let kappa_wheel = -wheel_d2 / (1.0 + wheel_d1 * wheel_d1).powf(1.5);
+    let (sd, cd) = delta.sin_cos();
+    Ok(ContactGeometry {
+        side,
+        wheel: *wheel_point,
+        rail_offset_m: rail_s - crown.0,
+        rail_depth_m: rail_z - crown.1,
+        wheel_offset_m: wheel_s,
+        rolling_radius_m: nominal_radius_m + wheel_z,
+        lateral_curvatures_per_m: [kappa_rail, kappa_wheel],
+        normal: [0.0, -side.sign() * sd, cd],
+        creep_direction: creep_direction(side, wheel_point),
+    })
+}
+
+impl ContactGeometry {
+    /// The linearised contact at normal force `normal_force_n` (N): the Hertz patch with
+    /// A = ½ cos δ / r, B = max(½ (κ_rail + κ_wheel), [`MIN_LATERAL_CURVATURE`]) and the
+    /// tangent stiffness k_n = 3N / (2 δ_H) (Johnson §4.2).
+    pub fn with_normal_force(
+        &self,
+        normal_force_n: f64,
+        material: &Material,
+    ) -> Result<WheelContact, String> {
+        let name = self.side.group_name();
+        if !(normal_force_n.is_finite() && normal_force_n > 0.0) {
+            return Err(format!(
+                "{name}: normal force must be > 0 N, got {normal_force_n}"
+            ));
+        }
+        let a_curv = 0.5 * self.wheel.contact_angle_rad.cos() / self.rolling_radius_m;
+        let [kappa_rail, kappa_wheel] = self.lateral_curvatures_per_m;
+        let b_curv = (0.5 * (kappa_rail + kappa_wheel)).max(MIN_LATERAL_CURVATURE);
+        let e_star = contact_modulus(material.youngs_modulus_pa, material.poisson_ratio);
+        let patch = hertz(a_curv, b_curv, normal_force_n, e_star)
+            .map_err(|e| format!("{name}: Hertz contact: {e}"))?;
+        Ok(WheelContact {
+            side: self.side,
+            input: ContactInput {
+                wheel: self.wheel,
+                normal_force_n,
+            },
+            rail_offset_m: self.rail_offset_m,
+            rail_depth_m: self.rail_depth_m,
+            wheel_offset_m: self.wheel_offset_m,
+            rolling_radius_m: self.rolling_radius_m,
+            lateral_curvatures_per_m: self.lateral_curvatures_per_m,
+            semi_axes_m: [patch.a, patch.b],
+            normal_stiffness_n_per_m: 1.5 * normal_force_n / patch.approach,
+            normal: self.normal,
+            creep_direction: self.creep_direction,
+        })
+    }
+}
+
+/// Locates and linearises one wheel's contact at normal force `normal_force_n` (N):
+/// [`contact_geometry`] then [`ContactGeometry::with_normal_force`].
+#[allow(clippy::too_many_arguments)]
 pub fn wheel_contact(
     side: Side,
-    input: &WheelContactInput,
+    wheel_point: &WheelPoint,
+    normal_force_n: f64,
     wheel_position_m: f64,
     placement: &ContactPlacement,
     nominal_radius_m: f64,
     inclination_rad: f64,
     material: &Material,
 ) -> Result<WheelContact, String> {
-    input.validate(side)?;
-    let (wheel, rail) = (&placement.wheel, &placement.rail);
-    let delta = input.contact_angle_deg.to_radians();
-    let name = side.group_name();
-    let (rail_min, rail_max) = rail.s_range();
-    let rail_slope_target = (delta - inclination_rad).tan();
-    let rail_s = first_root(|s| -rail.eval(s).1 - rail_slope_target, rail_max, rail_min)
-        .ok_or_else(|| {
-            format!(
-                "{name}: no point of the rail head has a {:.2}° contact angle",
-                input.contact_angle_deg
-            )
-        })?;
-    let wheel_s = given_wheel_position(wheel, wheel_position_m, input.contact_angle_deg, name)?;
-    let (rail_z, rail_d1, rail_d2) = rail.eval(rail_s);
-    let crown = placement.rail_crown_m;
-    let (wheel_z, wheel_d1, wheel_d2) = wheel.eval(wheel_s);
-    let kappa_rail = rail_d2 / (1.0 + rail_d1 * rail_d1).powf(1.5);
-    let kappa_wheel = -wheel_d2 / (1.0 + wheel_d1 * wheel_d1).powf(1.5);
-    let rolling_radius = nominal_radius_m + wheel_z;
-    let a_curv = 0.5 * delta.cos() / rolling_radius;
-    let b_curv = (0.5 * (kappa_rail + kappa_wheel)).max(MIN_LATERAL_CURVATURE);
-    let e_star = contact_modulus(material.youngs_modulus_pa, material.poisson_ratio);
-    let patch = hertz(a_curv, b_curv, input.normal_force_n, e_star)
-        .map_err(|e| format!("{name}: Hertz contact: {e}"))?;
-    let (sd, cd) = delta.sin_cos();
-    Ok(WheelContact {
+    contact_geometry(
         side,
-        input: *input,
-        rail_offset_m: rail_s - crown.0,
-        rail_depth_m: rail_z - crown.1,
-        wheel_offset_m: wheel_s,
-        rolling_radius_m: rolling_radius,
-        lateral_curvatures_per_m: [kappa_rail, kappa_wheel],
-        semi_axes_m: [patch.a, patch.b],
-        normal_stiffness_n_per_m: 1.5 * input.normal_force_n / patch.approach,
-        normal: [0.0, -side.sign() * sd, cd],
-        creep_direction: creep_direction(side, input),
-    })
+        wheel_point,
+        wheel_position_m,
+        placement,
+        nominal_radius_m,
+        inclination_rad,
+    )?
+    .with_normal_force(normal_force_n, material)
 }
 
 /// The unit direction t of the creep force on the wheel:
 /// t = s_lat cos α (0, cos δ, f sin δ) + s_lon sin α (1, 0, 0), f = ±1 for the high/low wheel.
-pub fn creep_direction(side: Side, input: &WheelContactInput) -> [f64; 3] {
-    let (sd, cd) = input.contact_angle_deg.to_radians().sin_cos();
-    let alpha = input.traction_angle_deg.to_radians();
+pub fn creep_direction(side: Side, wheel: &WheelPoint) -> [f64; 3] {
+    let (sd, cd) = wheel.contact_angle_rad.sin_cos();
+    let alpha = wheel.traction_angle_rad;
     let lateral = [0.0, cd, side.sign() * sd];
     std::array::from_fn(|i| {
-        input.lateral_creep_sign * alpha.cos() * lateral[i]
-            + input.longitudinal_creep_sign * alpha.sin() * [1.0, 0.0, 0.0][i]
+        wheel.lateral_creep.value() * alpha.cos() * lateral[i]
+            + wheel.longitudinal_creep.value() * alpha.sin() * [1.0, 0.0, 0.0][i]
     })
 }

@@ -112,9 +112,9 @@ pub fn contact_window(contact: &WheelContact, mu: f64) -> (f64, f64) {
     let input = &contact.input;
     window(
         contact.side,
-        input.contact_angle_deg.to_radians(),
-        friction_angle_rad(mu, input.saturation, input.traction_angle_deg.to_radians()),
-        input.lateral_creep_sign,
+        input.wheel.contact_angle_rad,
+        friction_angle_rad(mu, input.wheel.saturation, input.wheel.traction_angle_rad),
+        input.wheel.lateral_creep.value(),
     )
 }
 

@@ -9,27 +9,31 @@
 //!   dropped: the stability model has one contact per wheel (at R 300 m the high wheel of the
 //!   leading wheelset carries 97 kN at δ 43.8° on the flange root and 17 kN at 5.6° on the
 //!   tread; the model takes the first).
-//! * traction angle α = atan2(|F_x|, |F_y|) in degrees, from the creep force (F_x, F_y) on the
-//!   wheel in the contact tangent plane: 0° lateral, 90° longitudinal.
+//! * traction angle α = atan2(|F_x|, |F_y|), from the creep force (F_x, F_y) on the wheel in
+//!   the contact tangent plane: 0 lateral, π/2 longitudinal (computed once, by the vehicle
+//!   crate's `CreepForce::traction_angle`).
 //! * lateral creep sign: the sign of F_y, +1 when the creep force on the wheel points toward
 //!   the high rail (+y); longitudinal creep sign: the sign of F_x, +1 along the direction of
 //!   travel (+x). Both follow from the contact kinematics solved by the curving module (the
 //!   creepages of a wheelset running with an angle of attack), not from a convention.
 //! * saturation |F|/(μN) as the curving solver reports it, clamped into [0, 1] (the solver's
 //!   saturated law can return 1 + 1 ulp).
-//! * speed: the curve's.
+//! * speed: the curve's (m/s); μ: the stability model's, given by the caller.
 
+use corrugation_vehicle::curving::CurvingSolution;
 use corrugation_vehicle::report::{ContactReport, CurveReport};
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use corrugation_vehicle::{curving_solver, FLANGE_ANGLE};
 
-use super::operating_point::{OperatingPoint, WheelInput};
+use super::operating_point::{NormalForce, OperatingPoint, Sign, WheelPoint};
 use super::placement::ContactPlacement;
 use crate::wheelset::Side;
 
-/// One wheel's stability input from its curving contact report (`side` names the wheel in
-/// errors).
-pub fn wheel_input(contact: &ContactReport, side: &str) -> Result<WheelInput, String> {
+/// One wheel of the operating point from its curving contact report (`side` names the wheel
+/// in errors): δ, N, the saturation and the contact position of the principal point; α and
+/// the signs as the vehicle crate computed them from the creep force
+/// (`corrugation_vehicle::creep::CreepForce::traction_angle`, DESIGN.md §3), not again here.
+pub fn wheel_point(contact: &ContactReport, side: &str) -> Result<WheelPoint, String> {
     let n = contact.normal_force_n;
     if !(n.is_finite() && n > 0.0) {
         return Err(format!(
@@ -37,30 +41,29 @@ pub fn wheel_input(contact: &ContactReport, side: &str) -> Result<WheelInput, St
         ));
     }
     let [fx, fy] = contact.creep_force_n;
-    if !(fx.is_finite() && fy.is_finite() && contact.contact_angle_deg.is_finite()) {
+    if !(fx.is_finite()
+        && fy.is_finite()
+        && contact.contact_angle_deg.is_finite()
+        && contact.traction_angle_deg.is_finite())
+    {
         return Err(format!(
             "the {side} wheel's curving contact is not finite (δ {}°, F {fx} / {fy} N)",
             contact.contact_angle_deg
         ));
     }
-    let traction_angle_deg = if fx == 0.0 && fy == 0.0 {
-        0.0
-    } else {
-        fx.abs().atan2(fy.abs()).to_degrees()
-    };
-    let sign = |v: f64| if v >= 0.0 { 1.0 } else { -1.0 };
+    let sign = |v: i32| if v >= 0 { Sign::Plus } else { Sign::Minus };
     let saturation = if contact.saturation.is_finite() {
         contact.saturation.clamp(0.0, 1.0)
     } else {
         1.0
     };
-    Ok(WheelInput {
-        contact_angle_deg: contact.contact_angle_deg,
-        traction_angle_deg,
-        lateral_creep_sign: sign(fy),
-        longitudinal_creep_sign: sign(fx),
+    Ok(WheelPoint {
+        contact_angle_rad: contact.contact_angle_deg.to_radians(),
+        traction_angle_rad: contact.traction_angle_deg.to_radians(),
+        lateral_creep: sign(contact.lateral_creep_sign),
+        longitudinal_creep: sign(contact.longitudinal_creep_sign),
         saturation,
-        normal_force_n: Some(n),
+        normal_force: NormalForce::Given(n),
         wheel_position_m: contact.points.first().map(|p| p.wheel_position_mm * 1e-3),
     })
 }
@@ -104,7 +107,7 @@ pub fn check_contact_positions(
         .first()
         .ok_or("the curving report has no wheelsets")?;
     let by_angles = ContactPlacement::new(config)?
-        .place([op.high.contact_angle_deg, op.low.contact_angle_deg])?;
+        .place([op.high.contact_angle_rad, op.low.contact_angle_rad])?;
     let check = |j: usize, contact: &ContactReport| {
         let point = contact.points.first().ok_or_else(|| {
             format!(
@@ -123,27 +126,35 @@ pub fn check_contact_positions(
     ])
 }
 
-/// The leading wheelset's operating point in a curving report.
-pub fn operating_point_from_report(report: &CurveReport) -> Result<OperatingPoint, String> {
+/// The leading wheelset's operating point in the curving report of `solution`, at the
+/// stability model's friction coefficient `mu`; the speed is the curve's (m/s).
+pub fn operating_point_from_report(
+    solution: &CurvingSolution,
+    report: &CurveReport,
+    mu: f64,
+) -> Result<OperatingPoint, String> {
     let leading = report
         .wheelsets
         .first()
         .ok_or("the curving report has no wheelsets")?;
-    Ok(OperatingPoint {
-        high: wheel_input(&leading.contacts.high, "high")?,
-        low: wheel_input(&leading.contacts.low, "low")?,
-        speed_mps: report.speed_kmh / 3.6,
-    })
+    OperatingPoint {
+        high: wheel_point(&leading.contacts.high, "high")?,
+        low: wheel_point(&leading.contacts.low, "low")?,
+        speed_mps: solution.curve.speed_mps,
+        mu,
+    }
+    .validated()
 }
 
 /// Solves the curving of `vehicle` on `curve` and returns the leading wheelset's operating
-/// point with the curving report it came from.
+/// point (at the stability model's μ `mu`) with the curving report it came from.
 pub fn curve_operating_point(
     vehicle: &Vehicle,
     curve: &Curve,
+    mu: f64,
 ) -> Result<(OperatingPoint, CurveReport), String> {
     let solver = curving_solver(vehicle, curve).map_err(|e| format!("curving: {e}"))?;
-    operating_point_on(&solver, curve)
+    operating_point_on(&solver, curve, mu)
 }
 
 /// As [`curve_operating_point`] with a prepared curving solver (built for the curve's gauge),
@@ -151,10 +162,11 @@ pub fn curve_operating_point(
 pub fn operating_point_on(
     solver: &corrugation_vehicle::curving::CurvingSolver,
     curve: &Curve,
+    mu: f64,
 ) -> Result<(OperatingPoint, CurveReport), String> {
     let solution = solver.solve(curve).map_err(|e| format!("curving: {e}"))?;
     let report = CurveReport::new(&solution, FLANGE_ANGLE);
-    Ok((operating_point_from_report(&report)?, report))
+    Ok((operating_point_from_report(&solution, &report, mu)?, report))
 }
 
 #[cfg(test)]
@@ -163,19 +175,35 @@ mod tests {
 
     #[test]
     fn paper_curve_gives_the_leading_wheelsets_contacts() {
-        let (op, report) = curve_operating_point(&Vehicle::default(), &Curve::paper()).unwrap();
+        let (op, report) =
+            curve_operating_point(&Vehicle::default(), &Curve::paper(), 0.4).unwrap();
         let (h, l) = (op.high, op.low);
-        assert!((h.contact_angle_deg - 43.8).abs() < 0.1, "{h:?}");
-        assert!((l.contact_angle_deg - 1.61).abs() < 0.02, "{l:?}");
-        assert!((h.normal_force_n.unwrap() - 97.0e3).abs() < 0.2e3, "{h:?}");
-        assert!((l.normal_force_n.unwrap() - 67.9e3).abs() < 0.2e3, "{l:?}");
-        assert_eq!((h.lateral_creep_sign, l.lateral_creep_sign), (1.0, 1.0));
+        assert!(
+            (h.contact_angle_rad.to_degrees() - 43.8).abs() < 0.1,
+            "{h:?}"
+        );
+        assert!(
+            (l.contact_angle_rad.to_degrees() - 1.61).abs() < 0.02,
+            "{l:?}"
+        );
+        assert!(
+            (h.normal_force.given().unwrap() - 97.0e3).abs() < 0.2e3,
+            "{h:?}"
+        );
+        assert!(
+            (l.normal_force.given().unwrap() - 67.9e3).abs() < 0.2e3,
+            "{l:?}"
+        );
+        assert_eq!((h.lateral_creep, l.lateral_creep), (Sign::Plus, Sign::Plus));
         // The report's own signs and traction angles agree with the mapping.
         let c = &report.wheelsets[0].contacts;
         for (w, r) in [(h, &c.high), (l, &c.low)] {
-            assert_eq!(w.lateral_creep_sign, r.lateral_creep_sign as f64);
-            assert_eq!(w.longitudinal_creep_sign, r.longitudinal_creep_sign as f64);
-            assert!((w.traction_angle_deg - r.traction_angle_deg).abs() < 1e-9);
+            assert_eq!(w.lateral_creep.value(), r.lateral_creep_sign as f64);
+            assert_eq!(
+                w.longitudinal_creep.value(),
+                r.longitudinal_creep_sign as f64
+            );
+            assert!((w.traction_angle_rad.to_degrees() - r.traction_angle_deg).abs() < 1e-9);
             assert!(w.saturation > 0.0 && w.saturation <= 1.0);
         }
         assert!((op.speed_mps - 70.0 / 3.6).abs() < 1e-12);
@@ -184,28 +212,46 @@ mod tests {
 
     #[test]
     fn signs_and_traction_angle_follow_the_creep_force() {
-        let (_, report) = curve_operating_point(&Vehicle::default(), &Curve::paper()).unwrap();
+        let (_, report) = curve_operating_point(&Vehicle::default(), &Curve::paper(), 0.4).unwrap();
         let mut contact = report.wheelsets[0].contacts.low.clone();
-        contact.creep_force_n = [-3.0, -3.0];
+        // The report's α and signs as the vehicle crate derives them from a creep force.
+        let with_force = |contact: &mut ContactReport, fx: f64, fy: f64| {
+            let force = corrugation_vehicle::creep::CreepForce {
+                fx,
+                fy,
+                saturation: contact.saturation,
+            };
+            contact.creep_force_n = [fx, fy];
+            contact.traction_angle_deg = force.traction_angle().to_degrees();
+            contact.lateral_creep_sign = if fy >= 0.0 { 1 } else { -1 };
+            contact.longitudinal_creep_sign = if fx >= 0.0 { 1 } else { -1 };
+        };
+        with_force(&mut contact, -3.0, -3.0);
         contact.saturation = 1.0 + 1e-15;
-        let w = wheel_input(&contact, "low").unwrap();
+        let w = wheel_point(&contact, "low").unwrap();
         assert_eq!(
-            (w.lateral_creep_sign, w.longitudinal_creep_sign),
+            (w.lateral_creep.value(), w.longitudinal_creep.value()),
             (-1.0, -1.0)
         );
-        assert!((w.traction_angle_deg - 45.0).abs() < 1e-12);
+        assert!((w.traction_angle_rad.to_degrees() - 45.0).abs() < 1e-12);
         assert_eq!(w.saturation, 1.0);
-        contact.creep_force_n = [0.0, 5.0];
+        with_force(&mut contact, 0.0, 5.0);
         assert_eq!(
-            wheel_input(&contact, "low").unwrap().traction_angle_deg,
+            wheel_point(&contact, "low")
+                .unwrap()
+                .traction_angle_rad
+                .to_degrees(),
             0.0
         );
-        contact.creep_force_n = [5.0, 0.0];
+        with_force(&mut contact, 5.0, 0.0);
         assert_eq!(
-            wheel_input(&contact, "low").unwrap().traction_angle_deg,
+            wheel_point(&contact, "low")
+                .unwrap()
+                .traction_angle_rad
+                .to_degrees(),
             90.0
         );
         contact.normal_force_n = 0.0;
-        assert!(wheel_input(&contact, "low").is_err());
+        assert!(wheel_point(&contact, "low").is_err());
     }
 }

@@ -2,8 +2,10 @@
 //! two linearised contacts (normal Hertz spring and the unsymmetric friction coupling).
 
 use super::config::StabilityConfig;
-use super::contact::{wheel_contact, WheelContact};
-use super::operating_point::{equilibrium_normal_forces, ContactLever, OperatingPoint, WheelInput};
+use super::contact::{contact_geometry, ContactGeometry, WheelContact};
+use super::operating_point::{
+    equilibrium_normal_forces, ContactLever, NormalForce, OperatingPoint,
+};
 use super::placement::ContactPlacement;
 use crate::fe::discrete::{FrictionCoupling, SpringDashpot};
 use crate::fe::point::AttachmentPoint;
@@ -39,6 +41,10 @@ pub struct StabilityModel {
     pub contacts: [WheelContact; 2],
     /// Origin of the normal forces.
     pub normal_force_source: NormalForceSource,
+    /// The operating point the model was built for (its contacts resolved into `contacts`).
+    pub operating_point: OperatingPoint,
+    /// Global lateral position y (m) of each wheel's contact point ([`ContactState`]).
+    pub wheel_y_m: [f64; 2],
     /// Lateral and vertical gap (m) between the wheel and rail contact points as meshed (the
     /// wheelset sits centred; the contact spring joins the two points).
     pub contact_point_gaps_m: [[f64; 2]; 2],
@@ -55,7 +61,7 @@ pub struct StabilityModel {
 
 /// The two contacts of an operating point on a built track: their geometry, normal forces
 /// (from the operating point, or the wheelset's equilibrium under the suspension forces with
-/// friction coefficient `config.mu`) and the lateral positions of the wheel contact points.
+/// the point's friction coefficient μ) and the lateral positions of the wheel contact points.
 #[derive(Debug, Clone, Copy)]
 pub struct ContactState {
     /// High and low contacts.
@@ -69,8 +75,10 @@ pub struct ContactState {
 
 /// The contacts of `op` under `config` on `track`, for a wheelset of `wheelset_mass_kg`: each
 /// wheel's contact at its given place on the wheel profile or, without one, where `placement`
-/// puts the two contact angles (one lateral displacement of the wheelset). This part of the
-/// build needs no mesh, so a prepared analysis repeats it for a new operating point.
+/// puts the two contact angles (one lateral displacement of the wheelset). The geometry comes
+/// first (it does not depend on N); the normal forces are the given ones or those of the
+/// equilibrium on that geometry. This part of the build needs no mesh, so a prepared
+/// analysis repeats it for a new operating point.
 pub fn contact_state(
     config: &StabilityConfig,
     placement: &ContactPlacement,
@@ -82,80 +90,62 @@ pub fn contact_state(
     let positions = match (op.high.wheel_position_m, op.low.wheel_position_m) {
         (Some(high), Some(low)) => [high, low],
         (high, low) => {
-            let placed = placement.place([op.high.contact_angle_deg, op.low.contact_angle_deg])?;
+            let placed = placement.place([op.high.contact_angle_rad, op.low.contact_angle_rad])?;
             [high.unwrap_or(placed[0]), low.unwrap_or(placed[1])]
         }
     };
     let beta = config.track.inclination_rad();
     let radius = config.wheelset.wheel.rolling_radius_m;
     let material = config.wheelset.material;
-    let inputs = [(Side::High, op.high), (Side::Low, op.low)];
-    let contact_with = |side: Side, w: &WheelInput, n: f64| {
-        let position = positions[usize::from(side == Side::Low)];
-        wheel_contact(
-            side,
-            &w.with_normal_force(n),
-            position,
-            placement,
-            radius,
-            beta,
-            &material,
-        )
-    };
-    // Geometry first (it does not depend on N): a provisional force of 1 N.
-    let provisional: Vec<WheelContact> = inputs
-        .iter()
-        .map(|(side, w)| contact_with(*side, w, w.normal_force_n.unwrap_or(1.0)))
-        .collect::<Result<_, _>>()?;
-    let rail_positions: Vec<[f64; 3]> = provisional
-        .iter()
-        .map(|c| track.rail(c.side).position(rail_point(c), 0.0))
-        .collect();
-    let wheel_y_m = [0, 1].map(|j| {
-        let c = &provisional[j];
+    let geometry = [Side::High, Side::Low].map(|side| {
+        let j = usize::from(side == Side::Low);
+        contact_geometry(side, op.wheel(side), positions[j], placement, radius, beta)
+    });
+    let [high, low] = geometry;
+    let geometry = [high?, low?];
+    let wheel_y_m = geometry.map(|c| {
         c.side.sign()
             * (0.5 * config.wheelset.back_to_back_m
                 + placement.wheel.back_offset()
                 + c.wheel_offset_m)
     });
-    if let (Some(_), Some(_)) = (op.high.normal_force_n, op.low.normal_force_n) {
-        return Ok(ContactState {
-            contacts: [provisional[0], provisional[1]],
-            normal_force_source: NormalForceSource::Given,
-            wheel_y_m,
-        });
-    }
-    // The lever arms of the equilibrium use the contact geometry's axle height.
-    let axle_z = provisional
-        .iter()
-        .zip(&rail_positions)
-        .map(|(c, p)| p[2] + c.rolling_radius_m)
-        .sum::<f64>()
-        / 2.0;
-    let lever = |j: usize| ContactLever {
-        position_m: [wheel_y_m[j], rail_positions[j][2] - axle_z],
-        normal: provisional[j].normal,
-        creep_direction: provisional[j].creep_direction,
-        saturation: provisional[j].input.saturation,
+    let (n, normal_force_source) = match (op.high.normal_force, op.low.normal_force) {
+        (NormalForce::Given(high), NormalForce::Given(low)) => {
+            ([high, low], NormalForceSource::Given)
+        }
+        _ => {
+            let rail_z = geometry.map(|c| track.rail(c.side).position(rail_point_of(&c), 0.0)[2]);
+            // The lever arms of the equilibrium use the contact geometry's axle height.
+            let axle_z = (0..2)
+                .map(|j| rail_z[j] + geometry[j].rolling_radius_m)
+                .sum::<f64>()
+                / 2.0;
+            let lever = |j: usize| ContactLever {
+                position_m: [wheel_y_m[j], rail_z[j] - axle_z],
+                normal: geometry[j].normal,
+                creep_direction: geometry[j].creep_direction,
+                saturation: geometry[j].wheel.saturation,
+            };
+            let (n_high, n_low, residual) = equilibrium_normal_forces(
+                [lever(0), lever(1)],
+                op.mu,
+                &config.suspension,
+                wheelset_mass_kg,
+            )?;
+            (
+                [n_high, n_low],
+                NormalForceSource::Equilibrium {
+                    lateral_residual_n: residual,
+                },
+            )
+        }
     };
-    let (n_high, n_low, residual) = equilibrium_normal_forces(
-        [lever(0), lever(1)],
-        config.mu,
-        &config.suspension,
-        wheelset_mass_kg,
-    )?;
-    let n = [
-        op.high.normal_force_n.unwrap_or(n_high),
-        op.low.normal_force_n.unwrap_or(n_low),
-    ];
     Ok(ContactState {
         contacts: [
-            contact_with(Side::High, &op.high, n[0])?,
-            contact_with(Side::Low, &op.low, n[1])?,
+            geometry[0].with_normal_force(n[0], &material)?,
+            geometry[1].with_normal_force(n[1], &material)?,
         ],
-        normal_force_source: NormalForceSource::Equilibrium {
-            lateral_residual_n: residual,
-        },
+        normal_force_source,
         wheel_y_m,
     })
 }
@@ -246,6 +236,11 @@ fn rail_point(c: &WheelContact) -> [f64; 2] {
     [c.rail_offset_m, HEIGHT_MM * 1e-3 - c.rail_depth_m]
 }
 
+/// [`rail_point`] of a contact's geometry.
+fn rail_point_of(c: &ContactGeometry) -> [f64; 2] {
+    [c.rail_offset_m, HEIGHT_MM * 1e-3 - c.rail_depth_m]
+}
+
 /// Builds the model of `op` under `config`.
 pub fn build_stability_model(
     config: &StabilityConfig,
@@ -308,7 +303,7 @@ pub fn build_stability_model(
             normal_a: points.wheel,
             normal_b: Some(points.rail),
             normal: contact.normal,
-            coefficient_n_per_m: contact.input.saturation * config.mu * k_n,
+            coefficient_n_per_m: contact.input.wheel.saturation * op.mu * k_n,
         });
     }
     Ok(StabilityModel {
@@ -317,6 +312,8 @@ pub fn build_stability_model(
         wheelset,
         contacts,
         normal_force_source: source,
+        operating_point: *op,
+        wheel_y_m: wheel_y,
         contact_point_gaps_m: gaps,
         placement,
         contact_springs,

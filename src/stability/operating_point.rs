@@ -1,71 +1,350 @@
-//! The operating point of the leading wheelset: per wheel the contact angle, traction
-//! direction, saturation and (optionally) normal force; the friction coefficient and speed.
-//! When the normal forces are not given they follow from the wheelset's equilibrium.
+//! The operating point of the leading wheelset, in SI: per wheel the contact angle δ (rad),
+//! the creep direction (traction angle α in rad and a [`Sign`] for the lateral and the
+//! longitudinal direction), the saturation, the normal force ([`NormalForce`]) and where the
+//! contact sits on the wheel; the vehicle speed (m/s) and the friction coefficient μ of the
+//! stability model. Degrees appear only at the edges: the CLI flags, the FMU inputs and the
+//! report JSON (whose keys, `contact_angle_deg` …, stay those of DESIGN.md §7).
+//!
+//! Every source (the curving solution, the CLI flags, a sweep point, the FMU inputs) builds the
+//! point through its own constructor, and every one of them ends in
+//! [`OperatingPoint::validate`], the one place that checks the values against the bounds of
+//! [`super::parameters`].
 
 use serde::{Deserialize, Serialize};
 
 use super::config::SuspensionForces;
-use super::contact::WheelContactInput;
+use super::parameters::{
+    CONTACT_ANGLE_MAX_DEG, SATURATION_RANGE, TRACTION_ANGLE_MAX_DEG, WHEEL_POSITION_MAX_M,
+};
+use crate::wheelset::Side;
 
 /// Standard gravity (m/s²).
 pub const GRAVITY_M_S2: f64 = 9.80665;
 
-/// One wheel's operating inputs; `normal_force_n` `None` means "from equilibrium".
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct WheelInput {
-    /// Contact angle δ (deg).
-    pub contact_angle_deg: f64,
-    /// Traction angle α (deg).
-    pub traction_angle_deg: f64,
-    /// Lateral creep sign on the wheel (+1 toward the high rail).
-    pub lateral_creep_sign: f64,
-    /// Longitudinal creep sign on the wheel (+1 along +x).
-    pub longitudinal_creep_sign: f64,
-    /// Saturation (1 = saturated).
+/// An angle (rad) in degrees for a report or an FMU input: of the values within two ulps of
+/// `rad.to_degrees()` that map back to `rad` exactly (`to_radians`), the one with the shortest
+/// decimal form, so that a point given as 30° reports 30, not 29.999999999999996, and the
+/// degrees handed on give the same radians again. Degrees appear only at the edges.
+pub fn degrees(rad: f64) -> f64 {
+    let d = rad.to_degrees();
+    let candidates = [
+        d,
+        d.next_up(),
+        d.next_down(),
+        d.next_up().next_up(),
+        d.next_down().next_down(),
+    ];
+    candidates
+        .into_iter()
+        .filter(|x| x.to_radians() == rad)
+        .min_by_key(|x| x.to_string().len())
+        .unwrap_or(d)
+}
+
+/// The sign of a creep-force component on the wheel (DESIGN.md §3): lateral +1 toward the
+/// high rail, longitudinal +1 along the direction of travel. Written ±1.0 in reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Sign {
+    /// +1.
+    Plus,
+    /// −1.
+    Minus,
+}
+
+impl Sign {
+    /// +1.0 or −1.0.
+    pub fn value(self) -> f64 {
+        match self {
+            Sign::Plus => 1.0,
+            Sign::Minus => -1.0,
+        }
+    }
+
+    /// The sign of `v` (0 counts as +1), for a creep-force component.
+    pub fn of(v: f64) -> Sign {
+        if v >= 0.0 {
+            Sign::Plus
+        } else {
+            Sign::Minus
+        }
+    }
+
+    /// A sign given as a number: exactly +1 or −1, else an error naming `what`.
+    pub fn from_unit(v: f64, what: &str) -> Result<Sign, String> {
+        if v == 1.0 {
+            Ok(Sign::Plus)
+        } else if v == -1.0 {
+            Ok(Sign::Minus)
+        } else {
+            Err(format!("{what} must be +1 or -1, got {v}"))
+        }
+    }
+}
+
+impl Serialize for Sign {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(self.value())
+    }
+}
+
+impl<'de> Deserialize<'de> for Sign {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Sign, D::Error> {
+        let v = f64::deserialize(d)?;
+        Sign::from_unit(v, "a creep sign").map_err(serde::de::Error::custom)
+    }
+}
+
+/// A wheel's normal force: given (N), or from the wheelset's equilibrium under the suspension
+/// forces ([`equilibrium_normal_forces`]). Written as a number or `null` in reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NormalForce {
+    /// Given (N, > 0).
+    Given(f64),
+    /// From the wheelset's equilibrium.
+    Equilibrium,
+}
+
+impl NormalForce {
+    /// `Given(n)` for `Some(n)`, `Equilibrium` for `None`.
+    pub fn from_option(n: Option<f64>) -> NormalForce {
+        n.map_or(NormalForce::Equilibrium, NormalForce::Given)
+    }
+
+    /// The given force (N), if any.
+    pub fn given(self) -> Option<f64> {
+        match self {
+            NormalForce::Given(n) => Some(n),
+            NormalForce::Equilibrium => None,
+        }
+    }
+}
+
+impl Serialize for NormalForce {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.given().serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for NormalForce {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<NormalForce, D::Error> {
+        Ok(NormalForce::from_option(Option::<f64>::deserialize(d)?))
+    }
+}
+
+/// One wheel of the operating point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelPoint {
+    /// Contact angle δ (rad), toward the wheel's flange side.
+    pub contact_angle_rad: f64,
+    /// Traction angle α (rad): 0 lateral … π/2 longitudinal creep force.
+    pub traction_angle_rad: f64,
+    /// Sign of the lateral creep force on the wheel (+ toward the high rail).
+    pub lateral_creep: Sign,
+    /// Sign of the longitudinal creep force on the wheel (+ along +x, the direction of travel).
+    pub longitudinal_creep: Sign,
+    /// Saturation |F|/(μN) (1 = saturated).
     pub saturation: f64,
-    /// Normal force (N), or `None` to take it from equilibrium.
-    pub normal_force_n: Option<f64>,
+    /// The normal force.
+    pub normal_force: NormalForce,
     /// Where the contact sits on the wheel profile (m from the tread datum, toward the field
     /// side), as the curving found it; `None` places it where one lateral displacement of the
     /// wheelset gives both contact angles ([`super::placement::ContactPlacement::place`]).
-    #[serde(default)]
     pub wheel_position_m: Option<f64>,
+}
+
+/// The report form of a [`WheelPoint`] (DESIGN.md §7 keys, angles in degrees).
+#[derive(Serialize, Deserialize)]
+struct WheelPointJson {
+    contact_angle_deg: f64,
+    traction_angle_deg: f64,
+    lateral_creep_sign: Sign,
+    longitudinal_creep_sign: Sign,
+    saturation: f64,
+    normal_force_n: NormalForce,
+    #[serde(default)]
+    wheel_position_m: Option<f64>,
+}
+
+impl Serialize for WheelPoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        WheelPointJson {
+            contact_angle_deg: degrees(self.contact_angle_rad),
+            traction_angle_deg: degrees(self.traction_angle_rad),
+            lateral_creep_sign: self.lateral_creep,
+            longitudinal_creep_sign: self.longitudinal_creep,
+            saturation: self.saturation,
+            normal_force_n: self.normal_force,
+            wheel_position_m: self.wheel_position_m,
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for WheelPoint {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<WheelPoint, D::Error> {
+        let j = WheelPointJson::deserialize(d)?;
+        Ok(WheelPoint {
+            contact_angle_rad: j.contact_angle_deg.to_radians(),
+            traction_angle_rad: j.traction_angle_deg.to_radians(),
+            lateral_creep: j.lateral_creep_sign,
+            longitudinal_creep: j.longitudinal_creep_sign,
+            saturation: j.saturation,
+            normal_force: j.normal_force_n,
+            wheel_position_m: j.wheel_position_m,
+        })
+    }
+}
+
+impl WheelPoint {
+    /// A wheel from the units of the edges (CLI flags, sweep values, FMU inputs): angles in
+    /// degrees, creep signs as ±1, the normal force (N) or `None` for the equilibrium, the
+    /// contact position on the wheel (m) or `None`; `side` names the wheel in errors. The
+    /// values are checked with the whole point ([`OperatingPoint::validate`]).
+    pub fn from_degrees(
+        side: Side,
+        contact_angle_deg: f64,
+        traction_angle_deg: f64,
+        creep_signs: [f64; 2],
+        saturation: f64,
+        normal_force_n: Option<f64>,
+        wheel_position_m: Option<f64>,
+    ) -> Result<WheelPoint, String> {
+        let name = side.group_name();
+        Ok(WheelPoint {
+            contact_angle_rad: contact_angle_deg.to_radians(),
+            traction_angle_rad: traction_angle_deg.to_radians(),
+            lateral_creep: Sign::from_unit(creep_signs[0], &format!("{name}: lateral creep sign"))?,
+            longitudinal_creep: Sign::from_unit(
+                creep_signs[1],
+                &format!("{name}: longitudinal creep sign"),
+            )?,
+            saturation,
+            normal_force: NormalForce::from_option(normal_force_n),
+            wheel_position_m,
+        })
+    }
+
+    /// A wheel at contact angle `contact_angle_rad` with lateral saturated creep (α = 0,
+    /// both signs +), the normal force from equilibrium and the contact placed from δ.
+    pub fn lateral_saturated(contact_angle_rad: f64) -> WheelPoint {
+        WheelPoint {
+            contact_angle_rad,
+            traction_angle_rad: 0.0,
+            lateral_creep: Sign::Plus,
+            longitudinal_creep: Sign::Plus,
+            saturation: 1.0,
+            normal_force: NormalForce::Equilibrium,
+            wheel_position_m: None,
+        }
+    }
+
+    /// Checks the ranges of the parameter table, naming the wheel and the bad value.
+    pub fn validate(&self, side: Side) -> Result<(), String> {
+        let name = side.group_name();
+        let deg = degrees;
+        let checks = [
+            (
+                self.contact_angle_rad.is_finite()
+                    && (0.0..=CONTACT_ANGLE_MAX_DEG.to_radians()).contains(&self.contact_angle_rad),
+                format!(
+                    "contact angle must lie in 0–{CONTACT_ANGLE_MAX_DEG}°, got {}",
+                    deg(self.contact_angle_rad)
+                ),
+            ),
+            (
+                self.traction_angle_rad.is_finite()
+                    && (0.0..=TRACTION_ANGLE_MAX_DEG.to_radians())
+                        .contains(&self.traction_angle_rad),
+                format!(
+                    "traction angle must lie in 0–{TRACTION_ANGLE_MAX_DEG}°, got {}",
+                    deg(self.traction_angle_rad)
+                ),
+            ),
+            (
+                self.saturation.is_finite() && SATURATION_RANGE.contains(&self.saturation),
+                format!(
+                    "saturation must lie in {}–{}, got {}",
+                    SATURATION_RANGE.start(),
+                    SATURATION_RANGE.end(),
+                    self.saturation
+                ),
+            ),
+            (
+                match self.normal_force {
+                    NormalForce::Given(n) => n.is_finite() && n > 0.0,
+                    NormalForce::Equilibrium => true,
+                },
+                format!(
+                    "normal force must be > 0 N, got {}",
+                    self.normal_force.given().unwrap_or(f64::NAN)
+                ),
+            ),
+            (
+                self.wheel_position_m
+                    .is_none_or(|s| s.is_finite() && s.abs() <= WHEEL_POSITION_MAX_M),
+                format!(
+                    "wheel contact position must lie within ±{} mm, got {} mm",
+                    WHEEL_POSITION_MAX_M * 1e3,
+                    self.wheel_position_m.unwrap_or(f64::NAN) * 1e3
+                ),
+            ),
+        ];
+        match checks.into_iter().find(|(ok, _)| !ok) {
+            Some((_, what)) => Err(format!("{name}: {what}")),
+            None => Ok(()),
+        }
+    }
 }
 
 /// The operating point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OperatingPoint {
     /// The high wheel.
-    pub high: WheelInput,
+    pub high: WheelPoint,
     /// The low wheel.
-    pub low: WheelInput,
+    pub low: WheelPoint,
     /// Vehicle speed (m/s), for the corrugation wavelength v/f.
     pub speed_mps: f64,
+    /// Friction coefficient μ of the stability model (the friction coupling s μ N and the
+    /// equilibrium's creep forces); written in the report's `config.mu`, not here.
+    #[serde(skip, default = "default_mu")]
+    pub mu: f64,
+}
+
+fn default_mu() -> f64 {
+    super::config::StabilityConfig::default().mu
 }
 
 impl OperatingPoint {
     /// The paper's Fig. 4 point: δ 37.02° (high) and 1.53° (low), lateral saturated creep
     /// (α = 0), at 70 km/h; both lateral creep forces on the wheels toward the high rail,
     /// the direction the curving kinematics give for a leading wheelset with a positive angle
-    /// of attack (docs/vehicle.md); normal forces from equilibrium.
+    /// of attack (docs/vehicle.md); normal forces from equilibrium; μ of the default
+    /// configuration.
     pub fn paper_fig4() -> OperatingPoint {
-        let wheel = |delta: f64| WheelInput {
-            contact_angle_deg: delta,
-            traction_angle_deg: 0.0,
-            lateral_creep_sign: 1.0,
-            longitudinal_creep_sign: 1.0,
-            saturation: 1.0,
-            normal_force_n: None,
-            wheel_position_m: None,
-        };
         OperatingPoint {
-            high: wheel(37.02),
-            low: wheel(1.53),
+            high: WheelPoint::lateral_saturated(37.02_f64.to_radians()),
+            low: WheelPoint::lateral_saturated(1.53_f64.to_radians()),
             speed_mps: 70.0 / 3.6,
+            mu: default_mu(),
         }
     }
 
-    /// Checks the speed (the wheel inputs are checked with their contacts).
+    /// The wheel on `side`.
+    pub fn wheel(&self, side: Side) -> &WheelPoint {
+        match side {
+            Side::High => &self.high,
+            Side::Low => &self.low,
+        }
+    }
+
+    /// Both wheels, [high, low].
+    pub fn wheels(&self) -> [&WheelPoint; 2] {
+        [&self.high, &self.low]
+    }
+
+    /// Checks the whole point against the parameter table's bounds, naming the bad value:
+    /// the one validation every source of an operating point ends in.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.speed_mps.is_finite() && self.speed_mps >= 0.0) {
             return Err(format!(
@@ -73,7 +352,40 @@ impl OperatingPoint {
                 self.speed_mps
             ));
         }
-        Ok(())
+        if !(self.mu.is_finite() && self.mu >= 0.0) {
+            return Err(format!("mu must be finite and ≥ 0, got {}", self.mu));
+        }
+        self.high.validate(Side::High)?;
+        self.low.validate(Side::Low)?;
+        match (self.high.normal_force, self.low.normal_force) {
+            (NormalForce::Given(_), NormalForce::Equilibrium)
+            | (NormalForce::Equilibrium, NormalForce::Given(_)) => Err(
+                "give both normal forces or neither (neither: both from the wheelset's equilibrium)"
+                    .into(),
+            ),
+            _ => Ok(()),
+        }
+    }
+
+    /// This point, validated.
+    pub fn validated(self) -> Result<OperatingPoint, String> {
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Sets the traction angles by the one override rule of the CLI and the sweep: a
+    /// both-wheel angle (rad) first, then a wheel's own angle over it.
+    pub fn set_traction_angles(
+        &mut self,
+        both_rad: Option<f64>,
+        high_rad: Option<f64>,
+        low_rad: Option<f64>,
+    ) {
+        for (wheel, own) in [(&mut self.high, high_rad), (&mut self.low, low_rad)] {
+            if let Some(alpha) = own.or(both_rad) {
+                wheel.traction_angle_rad = alpha;
+            }
+        }
     }
 }
 
@@ -129,18 +441,4 @@ pub fn equilibrium_normal_forces(
     let lateral =
         n_high * g[0][1] + n_low * g[1][1] + suspension.lateral_high_n + suspension.lateral_low_n;
     Ok((n_high, n_low, lateral))
-}
-
-impl WheelInput {
-    /// The contact input with normal force `n`.
-    pub fn with_normal_force(&self, n: f64) -> WheelContactInput {
-        WheelContactInput {
-            contact_angle_deg: self.contact_angle_deg,
-            normal_force_n: n,
-            traction_angle_deg: self.traction_angle_deg,
-            lateral_creep_sign: self.lateral_creep_sign,
-            longitudinal_creep_sign: self.longitudinal_creep_sign,
-            saturation: self.saturation,
-        }
-    }
 }

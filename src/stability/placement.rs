@@ -20,7 +20,7 @@
 //! tan δ, the one nearest the tread (the curving's 43.8° flange-root contact at R 300 m is such
 //! a point).
 //!
-//! With both contacts given (the curving's points, `WheelInput::wheel_position_m`) the table is
+//! With both contacts given (the curving's points, `WheelPoint::wheel_position_m`) the table is
 //! not consulted.
 
 use corrugation_vehicle::geometry::{ContactGeometry, GeometryConfig, SurfacePoint};
@@ -112,11 +112,11 @@ impl ContactPlacement {
     }
 
     /// The contact positions (m from the tread datum, toward the field side) of the high and
-    /// low wheels with contact angles `delta_deg` [high, low], at the pair of lateral
+    /// low wheels with contact angles `delta_rad` [high, low], at the pair of lateral
     /// displacements that lie closest together (module documentation).
-    pub fn place(&self, delta_deg: [f64; 2]) -> Result<[f64; 2], String> {
-        let high = self.crossings(0, delta_deg[0].to_radians());
-        let low = self.crossings(1, delta_deg[1].to_radians());
+    pub fn place(&self, delta_rad: [f64; 2]) -> Result<[f64; 2], String> {
+        let high = self.crossings(0, delta_rad[0]);
+        let low = self.crossings(1, delta_rad[1]);
         let none = |j: usize, side: Side| {
             let (lo, hi) = self.angle_range(j);
             format!(
@@ -128,7 +128,7 @@ impl ContactPlacement {
                 lo.to_degrees(),
                 hi.to_degrees(),
                 DISPLACEMENT_RANGE_M * 1e3,
-                delta_deg[j]
+                delta_rad[j].to_degrees()
             )
         };
         if high.is_empty() {
@@ -261,21 +261,25 @@ mod tests {
         // δ_high 37.02° (flange root, in the jump) and δ_low 1.53°: the wheelset is against
         // the high rail's flange, so the low wheel's contact is the field-side root (≈ +21.5
         // mm), not the one near the tread datum (≈ +11.6 mm).
-        let [high, low] = placement.place([37.02, 1.53]).unwrap();
+        let [high, low] = placement
+            .place([37.02_f64.to_radians(), 1.53_f64.to_radians()])
+            .unwrap();
         assert!((-0.040..-0.030).contains(&high), "high {high}");
         assert!((0.020..0.023).contains(&low), "low {low}");
         let slope = |s: f64| (-placement.wheel.eval(s).1).atan().to_degrees();
         assert!((slope(high) - 37.02).abs() < 1e-6, "{}", slope(high));
         // A centred wheelset (both angles near the datum's 2.3°) stays near the datum.
-        let [h, l] = placement.place([2.27, 2.27]).unwrap();
+        let [h, l] = placement.place([2.27_f64.to_radians(); 2]).unwrap();
         assert!(
             (h - 0.0052).abs() < 1e-3 && (l - 0.0052).abs() < 1e-3,
             "{h} {l}"
         );
-        assert!(placement.place([37.02, 89.0]).is_err());
+        assert!(placement
+            .place([37.02_f64.to_radians(), 89.0_f64.to_radians()])
+            .is_err());
         // Every placed contact sits where the wheel profile's slope is its contact angle.
         for angles in [[37.02, 3.0], [8.41, 2.42], [2.65, 5.62], [43.77, 1.61]] {
-            let placed = placement.place(angles).unwrap();
+            let placed = placement.place(angles.map(f64::to_radians)).unwrap();
             for (s, delta) in placed.iter().zip(angles) {
                 assert!(
                     (slope(*s) - delta).abs() < 1e-6,

@@ -37,8 +37,10 @@ use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use rayon::prelude::*;
 
 use crate::stability::curving_point::curve_operating_point;
-use crate::stability::{OperatingPoint, Shares, StabilityConfig, StabilityReport};
-use crate::wheelset::Side;
+use crate::stability::operating_point::degrees;
+use crate::stability::{
+    NormalForce, OperatingPoint, Shares, Sign, StabilityConfig, StabilityReport,
+};
 
 pub use curving::{LeadingCurving, WheelCurving, CURVING_COLUMNS};
 pub use output::{run_to_csv, CsvStudy, CsvSummary};
@@ -190,18 +192,19 @@ impl PointOutcome {
         match &self.op {
             Some(op) => {
                 let (h, l) = (op.high, op.low);
-                let n = |n: Option<f64>| n.map(fmt_value).unwrap_or_default();
+                let n = |n: NormalForce| n.given().map(fmt_value).unwrap_or_default();
+                let deg = |rad: f64| fmt_value(degrees(rad));
                 out.extend([
-                    fmt_value(h.contact_angle_deg),
-                    fmt_value(l.contact_angle_deg),
-                    n(h.normal_force_n),
-                    n(l.normal_force_n),
-                    fmt_value(h.traction_angle_deg),
-                    fmt_value(l.traction_angle_deg),
-                    fmt_value(h.lateral_creep_sign),
-                    fmt_value(l.lateral_creep_sign),
-                    fmt_value(h.longitudinal_creep_sign),
-                    fmt_value(l.longitudinal_creep_sign),
+                    deg(h.contact_angle_rad),
+                    deg(l.contact_angle_rad),
+                    n(h.normal_force),
+                    n(l.normal_force),
+                    deg(h.traction_angle_rad),
+                    deg(l.traction_angle_rad),
+                    fmt_value(h.lateral_creep.value()),
+                    fmt_value(l.lateral_creep.value()),
+                    fmt_value(h.longitudinal_creep.value()),
+                    fmt_value(l.longitudinal_creep.value()),
                     fmt_value(h.saturation),
                     fmt_value(l.saturation),
                 ]);
@@ -339,13 +342,9 @@ impl Sweep {
                 let (curve, _) = self.curve_for(&values);
                 curve.validate().map_err(|e| format!("at {}: {e}", at()))?;
             } else {
-                let op = self.overridden(self.base_op, &values);
-                op.validate().map_err(|e| format!("at {}: {e}", at()))?;
-                for (side, w) in [(Side::High, op.high), (Side::Low, op.low)] {
-                    w.with_normal_force(w.normal_force_n.unwrap_or(1.0))
-                        .validate(side)
-                        .map_err(|e| format!("at {}: {e}", at()))?;
-                }
+                self.overridden(self.base_op, &values)
+                    .and_then(|op| op.validate())
+                    .map_err(|e| format!("at {}: {e}", at()))?;
             }
         }
         Ok(())
@@ -403,36 +402,41 @@ impl Sweep {
         (curve, mu)
     }
 
-    /// `op` with the point's operating-point parameters applied, in the order of
-    /// [`PARAMETERS`] (both-wheel traction angle before the per-wheel ones).
-    pub fn overridden(&self, mut op: OperatingPoint, values: &[f64]) -> OperatingPoint {
-        let mut order: Vec<usize> = (0..self.params.len()).collect();
-        order.sort_by_key(|&k| self.params[k].param);
-        for k in order {
-            let v = values[k];
+    /// `op` with the point's operating-point parameters applied (the sweep point's
+    /// constructor): μ of the point's configuration, the values converted from the sweep's
+    /// units (deg, km/h, ±1), the traction angles by [`OperatingPoint::set_traction_angles`]
+    /// (the both-wheel angle, then a wheel's own over it). Checked by the caller
+    /// ([`OperatingPoint::validate`]).
+    pub fn overridden(
+        &self,
+        mut op: OperatingPoint,
+        values: &[f64],
+    ) -> Result<OperatingPoint, String> {
+        op.mu = self.config_for(values).mu;
+        let mut traction: [Option<f64>; 3] = [None; 3];
+        for (spec, &v) in self.params.iter().zip(values) {
             let (h, l) = (&mut op.high, &mut op.low);
-            match self.params[k].param {
+            let sign = |v: f64| Sign::from_unit(v, spec.param.name());
+            match spec.param {
                 Param::SpeedKmh => op.speed_mps = v / 3.6,
-                Param::ContactAngleHighDeg => h.contact_angle_deg = v,
-                Param::ContactAngleLowDeg => l.contact_angle_deg = v,
-                Param::TractionAngleDeg => {
-                    h.traction_angle_deg = v;
-                    l.traction_angle_deg = v;
-                }
-                Param::TractionAngleHighDeg => h.traction_angle_deg = v,
-                Param::TractionAngleLowDeg => l.traction_angle_deg = v,
-                Param::LateralCreepSignHigh => h.lateral_creep_sign = v,
-                Param::LateralCreepSignLow => l.lateral_creep_sign = v,
-                Param::LongitudinalCreepSignHigh => h.longitudinal_creep_sign = v,
-                Param::LongitudinalCreepSignLow => l.longitudinal_creep_sign = v,
+                Param::ContactAngleHighDeg => h.contact_angle_rad = v.to_radians(),
+                Param::ContactAngleLowDeg => l.contact_angle_rad = v.to_radians(),
+                Param::TractionAngleDeg => traction[0] = Some(v.to_radians()),
+                Param::TractionAngleHighDeg => traction[1] = Some(v.to_radians()),
+                Param::TractionAngleLowDeg => traction[2] = Some(v.to_radians()),
+                Param::LateralCreepSignHigh => h.lateral_creep = sign(v)?,
+                Param::LateralCreepSignLow => l.lateral_creep = sign(v)?,
+                Param::LongitudinalCreepSignHigh => h.longitudinal_creep = sign(v)?,
+                Param::LongitudinalCreepSignLow => l.longitudinal_creep = sign(v)?,
                 Param::SaturationHigh => h.saturation = v,
                 Param::SaturationLow => l.saturation = v,
-                Param::NormalForceHighN => h.normal_force_n = Some(v),
-                Param::NormalForceLowN => l.normal_force_n = Some(v),
+                Param::NormalForceHighN => h.normal_force = NormalForce::Given(v),
+                Param::NormalForceLowN => l.normal_force = NormalForce::Given(v),
                 _ => {}
             }
         }
-        op
+        op.set_traction_angles(traction[0], traction[1], traction[2]);
+        Ok(op)
     }
 
     /// Resolves every point (curving in parallel in the current rayon pool) and groups the
@@ -456,11 +460,13 @@ impl Sweep {
                     };
                     let mut vehicle = self.vehicle.clone();
                     vehicle.contact.mu = f64::from_bits(key[3]);
-                    let result = curve_operating_point(&vehicle, &curve).and_then(|(op, r)| {
-                        let leading =
-                            LeadingCurving::of(&r).ok_or("the curving report has no wheelsets")?;
-                        Ok((op, leading))
-                    });
+                    // μ of the stability model is the point's, set by `overridden`.
+                    let result =
+                        curve_operating_point(&vehicle, &curve, 0.0).and_then(|(op, r)| {
+                            let leading = LeadingCurving::of(&r)
+                                .ok_or("the curving report has no wheelsets")?;
+                            Ok((op, leading))
+                        });
                     (key, result)
                 })
                 .collect()
@@ -473,11 +479,11 @@ impl Sweep {
             let values = self.point_values(index);
             let (op, state) = if self.from_curve {
                 match &curving[&curve_key(self.curve_for(&values))] {
-                    Ok((op, state)) => (Ok(self.overridden(*op, &values)), Some(*state)),
+                    Ok((op, state)) => (self.overridden(*op, &values), Some(*state)),
                     Err(e) => (Err(e.clone()), None),
                 }
             } else {
-                (Ok(self.overridden(self.base_op, &values)), None)
+                (self.overridden(self.base_op, &values), None)
             };
             if self.from_curve {
                 states.push(state);
@@ -486,8 +492,7 @@ impl Sweep {
                 Ok(op) => self.model_key(&values, op),
                 Err(_) => Vec::new(),
             };
-            let mu = self.config_for(&values).mu;
-            plan.push(PlannedPoint { op, mu }, key, || self.config_for(&values));
+            plan.push(PlannedPoint { op }, key, || self.config_for(&values));
         }
         Ok(SweepPlan {
             sweep: self,
@@ -507,7 +512,7 @@ impl Sweep {
             .filter(|(s, _)| matches!(s.param.info().role, Role::Config) && s.param != Param::Mu)
             .map(|(_, v)| v.to_bits())
             .collect();
-        key.extend([op.high.contact_angle_deg, op.low.contact_angle_deg].map(f64::to_bits));
+        key.extend([op.high.contact_angle_rad, op.low.contact_angle_rad].map(f64::to_bits));
         key
     }
 

@@ -20,16 +20,15 @@ use rayon::prelude::*;
 
 use super::PointSummary;
 use crate::stability::{
-    OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
+    NormalForce, OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
 };
 
 /// One point to analyse.
 #[derive(Debug, Clone)]
 pub struct PlannedPoint {
-    /// Its operating point, or why it has none (the point fails with that reason).
+    /// Its operating point (with the stability model's μ), or why it has none (the point
+    /// fails with that reason).
     pub op: Result<OperatingPoint, String>,
-    /// The stability model's friction coefficient at the point.
-    pub mu: f64,
 }
 
 /// What the engine found for one point.
@@ -189,16 +188,17 @@ impl Plan {
                 let mut op = op_of(i);
                 if !self.equilibrium_per_point {
                     // Normal forces from the equilibrium are those of the group's first point.
-                    for (w, c) in [&mut op.high, &mut op.low]
-                        .into_iter()
-                        .zip(&prepared.model().contacts)
-                    {
-                        w.normal_force_n.get_or_insert(c.input.normal_force_n);
+                    if op.high.normal_force == NormalForce::Equilibrium {
+                        for (w, c) in [&mut op.high, &mut op.low]
+                            .into_iter()
+                            .zip(&prepared.model().contacts)
+                        {
+                            w.normal_force = NormalForce::Given(c.input.normal_force_n);
+                        }
                     }
                 }
-                let mu = self.points[i].mu;
                 let result = catch_unwind(AssertUnwindSafe(|| {
-                    prepared.analyse_with(mu, &op, ShareScope::UnstableAndLeastDamped)
+                    prepared.analyse_with(&op, ShareScope::UnstableAndLeastDamped)
                 }))
                 .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
                 match result {
@@ -208,7 +208,7 @@ impl Plan {
                             .into_iter()
                             .zip(&report.contacts)
                         {
-                            w.normal_force_n = Some(c.input.normal_force_n);
+                            w.normal_force = NormalForce::Given(c.input.normal_force_n);
                         }
                         emit(
                             Executed {

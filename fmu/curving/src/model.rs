@@ -9,7 +9,7 @@
 //! * Each computation builds the curve {R = `radius`, v = `speed`, h = `cant`, base 1.5 m,
 //!   gauge `gauge`} and solves it with `corrugation_vehicle`'s `CurvingSolver::solve`, the
 //!   solver of `corrugation curve` and `corrugation run`; the outputs are the report's
-//!   wheelsets mapped by `corrugation::stability::curving_point::wheel_input` (the mapping
+//!   wheelsets mapped by `corrugation::stability::curving_point::wheel_point` (the mapping
 //!   `corrugation run` uses to feed the stability analysis), Y/Q from the report.
 //! * Cache: the solver (contact geometry tables of the profiles at the gauge) is built once
 //!   per vehicle and gauge and shared (`Arc`); unchanged inputs keep the outputs. There is no
@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use corrugation::stability::curving_point::wheel_input;
+use corrugation::stability::curving_point::wheel_point;
 use corrugation_fmi2::{Interface, Outcome, Value, Values};
 use corrugation_vehicle::curving::CurvingSolver;
 use corrugation_vehicle::report::{CurveReport, WheelsetReport};
@@ -84,8 +84,8 @@ pub fn resolve_vehicle_path(path: &str, resource_dir: Option<&Path>) -> PathBuf 
 pub fn wheelset_point(w: &WheelsetReport, k: usize) -> Result<WheelsetPoint, String> {
     let side = |s: &str| format!("{s} (wheelset {})", k + 1);
     Ok(WheelsetPoint {
-        high: wheel_input(&w.contacts.high, &side("high"))?,
-        low: wheel_input(&w.contacts.low, &side("low"))?,
+        high: wheel_point(&w.contacts.high, &side("high"))?,
+        low: wheel_point(&w.contacts.low, &side("low"))?,
         y_over_q: [w.contacts.high.y_over_q, w.contacts.low.y_over_q],
         lateral_displacement_m: w.lateral_displacement_mm * 1e-3,
         angle_of_attack_rad: w.angle_of_attack_mrad * 1e-3,
@@ -294,10 +294,10 @@ impl corrugation_fmi2::Model for Model {
             start.elapsed().as_secs_f64() * 1e3,
             report.newton_iterations,
             report.continuation_steps,
-            points[0].high.contact_angle_deg,
-            points[0].low.contact_angle_deg,
-            points[0].high.normal_force_n.unwrap_or(0.0),
-            points[0].low.normal_force_n.unwrap_or(0.0),
+            points[0].high.contact_angle_rad.to_degrees(),
+            points[0].low.contact_angle_rad.to_degrees(),
+            points[0].high.normal_force.given().unwrap_or(0.0),
+            points[0].low.normal_force.given().unwrap_or(0.0),
         ));
         self.analysed = Some((vehicle, curve));
         Ok(Outcome {

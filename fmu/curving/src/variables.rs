@@ -12,7 +12,8 @@
 
 use std::sync::OnceLock;
 
-use corrugation::stability::WheelInput;
+use corrugation::stability::operating_point::degrees;
+use corrugation::stability::WheelPoint;
 use corrugation_fmi2::table::{BaseType, Bounds, Causality, Start, Variability};
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 
@@ -30,9 +31,9 @@ pub const BUILTIN_VEHICLE: &str = "paper";
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelsetPoint {
     /// The high (outer) wheel's stability input (the mapping of `corrugation run`).
-    pub high: WheelInput,
+    pub high: WheelPoint,
     /// The low (inner) wheel's stability input.
-    pub low: WheelInput,
+    pub low: WheelPoint,
     /// Y/Q of the high and the low wheel (the curving report's).
     pub y_over_q: [f64; 2],
     /// Lateral displacement of the wheelset relative to the track (m, toward the high rail).
@@ -161,16 +162,16 @@ impl Rows {
     fn wheelset(&mut self, k: usize, prefix: &str, which: &str) {
         let n = |name: &str| format!("{prefix}{name}");
         let d = |text: &str| format!("{which}: {text}");
-        self.real(&n("normalForceHigh"), Some("N"), k, |p| p.high.normal_force_n.unwrap_or(0.0), &d("normal force on the high (outer) wheel, its principal contact (the largest normal force)"));
-        self.real(&n("normalForceLow"), Some("N"), k, |p| p.low.normal_force_n.unwrap_or(0.0), &d("normal force on the low (inner) wheel, its principal contact"));
-        self.real(&n("contactAngleHigh"), Some("deg"), k, |p| p.high.contact_angle_deg, &d("contact angle δ of the high wheel's principal contact"));
-        self.real(&n("contactAngleLow"), Some("deg"), k, |p| p.low.contact_angle_deg, &d("contact angle δ of the low wheel's principal contact"));
-        self.real(&n("tractionAngleHigh"), Some("deg"), k, |p| p.high.traction_angle_deg, &d("traction angle α = atan2(|Fx|, |Fy|) of the high wheel's creep force (0 lateral, 90 longitudinal)"));
-        self.real(&n("tractionAngleLow"), Some("deg"), k, |p| p.low.traction_angle_deg, &d("traction angle α of the low wheel's creep force"));
-        self.real(&n("lateralCreepSignHigh"), None, k, |p| p.high.lateral_creep_sign, &d("sign of the high wheel's lateral creep force (+1 toward the high rail)"));
-        self.real(&n("lateralCreepSignLow"), None, k, |p| p.low.lateral_creep_sign, &d("sign of the low wheel's lateral creep force (+1 toward the high rail)"));
-        self.real(&n("longitudinalCreepSignHigh"), None, k, |p| p.high.longitudinal_creep_sign, &d("sign of the high wheel's longitudinal creep force (+1 along the direction of travel)"));
-        self.real(&n("longitudinalCreepSignLow"), None, k, |p| p.low.longitudinal_creep_sign, &d("sign of the low wheel's longitudinal creep force (+1 along the direction of travel)"));
+        self.real(&n("normalForceHigh"), Some("N"), k, |p| p.high.normal_force.given().unwrap_or(0.0), &d("normal force on the high (outer) wheel, its principal contact (the largest normal force)"));
+        self.real(&n("normalForceLow"), Some("N"), k, |p| p.low.normal_force.given().unwrap_or(0.0), &d("normal force on the low (inner) wheel, its principal contact"));
+        self.real(&n("contactAngleHigh"), Some("deg"), k, |p| degrees(p.high.contact_angle_rad), &d("contact angle δ of the high wheel's principal contact"));
+        self.real(&n("contactAngleLow"), Some("deg"), k, |p| degrees(p.low.contact_angle_rad), &d("contact angle δ of the low wheel's principal contact"));
+        self.real(&n("tractionAngleHigh"), Some("deg"), k, |p| degrees(p.high.traction_angle_rad), &d("traction angle α = atan2(|Fx|, |Fy|) of the high wheel's creep force (0 lateral, 90 longitudinal)"));
+        self.real(&n("tractionAngleLow"), Some("deg"), k, |p| degrees(p.low.traction_angle_rad), &d("traction angle α of the low wheel's creep force"));
+        self.real(&n("lateralCreepSignHigh"), None, k, |p| p.high.lateral_creep.value(), &d("sign of the high wheel's lateral creep force (+1 toward the high rail)"));
+        self.real(&n("lateralCreepSignLow"), None, k, |p| p.low.lateral_creep.value(), &d("sign of the low wheel's lateral creep force (+1 toward the high rail)"));
+        self.real(&n("longitudinalCreepSignHigh"), None, k, |p| p.high.longitudinal_creep.value(), &d("sign of the high wheel's longitudinal creep force (+1 along the direction of travel)"));
+        self.real(&n("longitudinalCreepSignLow"), None, k, |p| p.low.longitudinal_creep.value(), &d("sign of the low wheel's longitudinal creep force (+1 along the direction of travel)"));
         self.real(&n("saturationHigh"), None, k, |p| p.high.saturation, &d("creep saturation |F|/(μN) of the high wheel, clamped into [0, 1]"));
         self.real(&n("saturationLow"), None, k, |p| p.low.saturation, &d("creep saturation |F|/(μN) of the low wheel, clamped into [0, 1]"));
         self.push(&n("contactPositionsGiven"), BaseType::Integer, Causality::Output, Variability::Discrete, None, Bounds::Finite,
