@@ -77,13 +77,14 @@ fn main() {
     reset_peak_memory();
     let start = Instant::now();
     let prepared =
-        PreparedAnalysis::new(&config, &op, &mut |p| eprintln!("  {p}")).unwrap_or_else(|e| {
-            eprintln!("analysis: {e}");
-            std::process::exit(1)
-        });
+        PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |p| eprintln!("  {p}"))
+            .unwrap_or_else(|e| {
+                eprintln!("analysis: {e}");
+                std::process::exit(1)
+            });
     let prepared_s = start.elapsed().as_secs_f64();
     let report = prepared
-        .analyse_with(config.mu, &op, ShareScope::AllModes)
+        .analyse_with(&op.with_mu(config.mu), ShareScope::AllModes)
         .unwrap_or_else(|e| {
             eprintln!("analysis: {e}");
             std::process::exit(1)

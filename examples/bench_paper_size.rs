@@ -132,7 +132,9 @@ fn main() {
 
     reset_peak_memory();
     let t = Instant::now();
-    let mut built = build_stability_model(&config, &OperatingPoint::paper_fig4()).expect("model");
+    let mut built =
+        build_stability_model(&config, &OperatingPoint::paper_fig4().with_mu(config.mu))
+            .expect("model");
     // The components are solved without the two contact springs that join them.
     let mut springs = built.contact_springs;
     springs.sort_unstable();

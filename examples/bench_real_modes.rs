@@ -370,7 +370,9 @@ fn main() {
         let config = config_of(name).expect("checked");
         eprintln!("{name}: building the model");
         let t = Instant::now();
-        let built = build_stability_model(&config, &OperatingPoint::paper_fig4()).expect("model");
+        let built =
+            build_stability_model(&config, &OperatingPoint::paper_fig4().with_mu(config.mu))
+                .expect("model");
         let system = built.model.assemble().expect("assembly");
         drop(built);
         eprintln!(

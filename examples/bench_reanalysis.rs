@@ -79,16 +79,17 @@ fn main() {
         StabilityConfig::default()
     };
     let mut op = OperatingPoint::paper_fig4();
-    op.high.normal_force_n = Some(88_000.0);
-    op.low.normal_force_n = Some(72_000.0);
+    op.high.normal_force = corrugation::stability::NormalForce::Given(88_000.0);
+    op.low.normal_force = corrugation::stability::NormalForce::Given(72_000.0);
     let t = Instant::now();
-    let prepared = PreparedAnalysis::new(&config, &op, &mut |_| {}).expect("prepared analysis");
+    let prepared = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
+        .expect("prepared analysis");
     let prepare_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let dense = prepared.with_complex_method(ComplexModeMethod::Dense);
     let swap_dense_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let fast = PreparedAnalysis::new(&config, &op, &mut |_| {})
+    let fast = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
         .expect("prepared analysis")
         .with_complex_method(ComplexModeMethod::LowRankUpdate);
     let prepare_fast_s = t.elapsed().as_secs_f64();
@@ -110,9 +111,9 @@ fn main() {
         for &alpha in &angles {
             for sign in [1.0, -1.0] {
                 let mut state = op;
-                state.high.traction_angle_deg = alpha;
-                state.low.traction_angle_deg = alpha;
-                state.low.longitudinal_creep_sign = sign;
+                state.high.traction_angle_rad = f64::to_radians(alpha);
+                state.low.traction_angle_rad = f64::to_radians(alpha);
+                state.low.longitudinal_creep = corrugation::stability::Sign::of(sign);
                 states.push((mu, state));
             }
         }
@@ -123,14 +124,16 @@ fn main() {
     let mut times = (Vec::new(), Vec::new(), Vec::new());
     for (mu, state) in &states {
         let t = Instant::now();
-        let reference = dense.analyse(*mu, state).expect("dense analysis");
+        let reference = dense.analyse(&state.with_mu(*mu)).expect("dense analysis");
         let dense_ms = 1e3 * t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let updated = fast.analyse(*mu, state).expect("low-rank analysis");
+        let updated = fast
+            .analyse(&state.with_mu(*mu))
+            .expect("low-rank analysis");
         let update_ms = 1e3 * t.elapsed().as_secs_f64();
         let t = Instant::now();
         let outputs = fast
-            .analyse_with(*mu, state, ShareScope::UnstableAndLeastDamped)
+            .analyse_with(&state.with_mu(*mu), ShareScope::UnstableAndLeastDamped)
             .expect("low-rank analysis, outputs' shares");
         let outputs_ms = 1e3 * t.elapsed().as_secs_f64();
         assert_eq!(differences(&outputs, &updated), (0.0, 0.0));
@@ -142,8 +145,8 @@ fn main() {
         times.2.push(outputs_ms);
         println!(
             "| {mu} | {} | {} | {dense_ms:.0} | {update_ms:.1} | {outputs_ms:.1} | {:.6} | {:.6} | {dxi:.1e} | {df:.1e} | {dxi_light:.1e} | {} |",
-            state.high.traction_angle_deg,
-            state.low.longitudinal_creep_sign,
+            state.high.traction_angle_deg(),
+            state.low.longitudinal_creep.value(),
             reference.min_damping_ratio,
             updated.min_damping_ratio,
             updated.solve.complex_solver,
@@ -158,7 +161,7 @@ fn main() {
         let mut samples: Vec<f64> = (0..repeats)
             .map(|_| {
                 let t = Instant::now();
-                fast.analyse_with(mu, &state, ShareScope::UnstableAndLeastDamped)
+                fast.analyse_with(&state.with_mu(mu), ShareScope::UnstableAndLeastDamped)
                     .expect("repeat");
                 1e3 * t.elapsed().as_secs_f64()
             })
@@ -196,16 +199,16 @@ fn normal_force_states(config: &StabilityConfig, op: &OperatingPoint, fast: &Pre
     let mut states = Vec::new();
     for (high, low) in [(0.8, 0.8), (1.25, 0.9), (0.6, 1.4)] {
         let mut state = *op;
-        state.high.normal_force_n = op.high.normal_force_n.map(|n| n * high);
-        state.low.normal_force_n = op.low.normal_force_n.map(|n| n * low);
+        state.high.normal_force = corrugation::stability::NormalForce::Equilibrium;
+        state.low.normal_force = corrugation::stability::NormalForce::Equilibrium;
         states.push((0.3, state, format!("given × {high}/{low}")));
     }
     for (mu, alpha) in [(0.3, 0.0), (0.5, 45.0)] {
         let mut state = *op;
-        state.high.normal_force_n = None;
-        state.low.normal_force_n = None;
-        state.high.traction_angle_deg = alpha;
-        state.low.traction_angle_deg = alpha;
+        state.high.normal_force = corrugation::stability::NormalForce::Equilibrium;
+        state.low.normal_force = corrugation::stability::NormalForce::Equilibrium;
+        state.high.traction_angle_rad = f64::to_radians(alpha);
+        state.low.traction_angle_rad = f64::to_radians(alpha);
         states.push((mu, state, "equilibrium".to_string()));
     }
     println!("\nNormal-force changes on the prepared basis against a rebuild:");
@@ -218,19 +221,22 @@ fn normal_force_states(config: &StabilityConfig, op: &OperatingPoint, fast: &Pre
         assert!(fast.reusable_for(&state_config, state), "{what}: reusable");
         let t = Instant::now();
         let updated = fast
-            .analyse_with(*mu, state, ShareScope::UnstableAndLeastDamped)
+            .analyse_with(&state.with_mu(*mu), ShareScope::UnstableAndLeastDamped)
             .expect("update");
         let update_ms = 1e3 * t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let rebuilt = PreparedAnalysis::new(&state_config, state, &mut |_| {})
-            .and_then(|p| p.analyse_with(*mu, state, ShareScope::UnstableAndLeastDamped))
-            .expect("rebuild");
+        let rebuilt =
+            PreparedAnalysis::new(&state_config, &state.with_mu(state_config.mu), &mut |_| {})
+                .and_then(|p| {
+                    p.analyse_with(&state.with_mu(*mu), ShareScope::UnstableAndLeastDamped)
+                })
+                .expect("rebuild");
         let rebuild_s = t.elapsed().as_secs_f64();
         let (dxi, df) = lightly_damped_differences(&updated, &rebuilt);
         worst = (worst.0.max(dxi), worst.1.max(df));
         println!(
             "| {mu} | {} | {what} | {:.1}, {:.1} | {update_ms:.1} | {rebuild_s:.1} | {:.6} | {:.6} | {dxi:.1e} | {df:.1e} |",
-            state.high.traction_angle_deg,
+            state.high.traction_angle_deg(),
             1e-3 * updated.contacts[0].input.normal_force_n,
             1e-3 * updated.contacts[1].input.normal_force_n,
             updated.min_damping_ratio,
@@ -269,11 +275,12 @@ fn contact_angle_states(
     println!("|---|---|---|---|---|---|---|---|---|");
     for (high, low) in changes {
         let mut state = *op;
-        state.high.contact_angle_deg += high;
-        state.low.contact_angle_deg += low;
+        state.high.contact_angle_rad = (state.high.contact_angle_deg() + high).to_radians();
+        state.low.contact_angle_rad = (state.low.contact_angle_deg() + low).to_radians();
         let angles = format!(
             "{:.2}, {:.2}",
-            state.high.contact_angle_deg, state.low.contact_angle_deg
+            state.high.contact_angle_deg(),
+            state.low.contact_angle_deg()
         );
         if !fast.reusable_for(config, &state) {
             println!("| {angles} | a contact leaves its prepared nodes: rebuild | | | | | | | |");
@@ -284,19 +291,30 @@ fn contact_angle_states(
         for _ in 0..repeats {
             let t = Instant::now();
             updated = Some(
-                fast.analyse_with(config.mu, &state, ShareScope::UnstableAndLeastDamped)
-                    .expect("update"),
+                fast.analyse_with(
+                    &state.with_mu(config.mu),
+                    ShareScope::UnstableAndLeastDamped,
+                )
+                .expect("update"),
             );
             samples.push(1e3 * t.elapsed().as_secs_f64());
         }
         samples.sort_by(f64::total_cmp);
         let updated = updated.expect("at least one run");
         let same_basis = dense
-            .analyse_with(config.mu, &state, ShareScope::UnstableAndLeastDamped)
+            .analyse_with(
+                &state.with_mu(config.mu),
+                ShareScope::UnstableAndLeastDamped,
+            )
             .expect("dense");
         let t = Instant::now();
-        let rebuilt = PreparedAnalysis::new(config, &state, &mut |_| {})
-            .and_then(|p| p.analyse_with(config.mu, &state, ShareScope::UnstableAndLeastDamped))
+        let rebuilt = PreparedAnalysis::new(config, &state.with_mu(config.mu), &mut |_| {})
+            .and_then(|p| {
+                p.analyse_with(
+                    &state.with_mu(config.mu),
+                    ShareScope::UnstableAndLeastDamped,
+                )
+            })
             .expect("rebuild");
         let rebuild_s = t.elapsed().as_secs_f64();
         let (algebra, _) = lightly_damped_differences(&updated, &same_basis);

@@ -58,11 +58,11 @@ fn main() {
         .par_iter()
         .map(|&&(label, high, low, _)| {
             let mut op = OperatingPoint::paper_fig4();
-            op.high.contact_angle_deg = high;
-            op.low.contact_angle_deg = low;
+            op.high.contact_angle_rad = f64::to_radians(high);
+            op.low.contact_angle_rad = f64::to_radians(low);
             let t = std::time::Instant::now();
-            let report = PreparedAnalysis::new(&config, &op, &mut |_| {})
-                .and_then(|p| p.analyse(config.mu, &op))
+            let report = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
+                .and_then(|p| p.analyse(&op.with_mu(config.mu)))
                 .unwrap_or_else(|e| panic!("Fig. {label}: {e}"));
             eprintln!("Fig. {label}: {:.1} s", t.elapsed().as_secs_f64());
             report

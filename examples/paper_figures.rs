@@ -36,8 +36,8 @@ const FIG6: [(&str, f64, f64, &str); 9] = [
 
 fn point(high: f64, low: f64) -> OperatingPoint {
     let mut op = OperatingPoint::paper_fig4();
-    op.high.contact_angle_deg = high;
-    op.low.contact_angle_deg = low;
+    op.high.contact_angle_rad = f64::to_radians(high);
+    op.low.contact_angle_rad = f64::to_radians(low);
     op
 }
 
@@ -97,8 +97,8 @@ fn panel(title: String, report: &StabilityReport) -> Panel {
 
 fn prepare(config: &StabilityConfig, op: &OperatingPoint, label: &str) -> PreparedAnalysis {
     let t = std::time::Instant::now();
-    let prepared =
-        PreparedAnalysis::new(config, op, &mut |_| {}).unwrap_or_else(|e| panic!("{label}: {e}"));
+    let prepared = PreparedAnalysis::new(config, &op.with_mu(config.mu), &mut |_| {})
+        .unwrap_or_else(|e| panic!("{label}: {e}"));
     eprintln!("{label}: prepared in {:.1} s", t.elapsed().as_secs_f64());
     prepared
 }
@@ -134,7 +134,7 @@ fn main() {
     // Fig. 4 and Fig. 10, and the creep-sign study, on one set of real modes.
     let fig4 = point(37.02, 1.53);
     let prepared = prepare(&config, &fig4, "Fig. 4");
-    let base = prepared.analyse(config.mu, &fig4).expect("Fig. 4");
+    let base = prepared.analyse(&fig4.with_mu(config.mu)).expect("Fig. 4");
     let s = &base.solve;
     let _ = writeln!(doc, "## Fig. 4 (δ 37.02° / 1.53°, α = 0)\n\nModel: {} DOF, {} real modes (Sturm count {}), worst residual {:.1e}; prepared in {:.1} s. Normal forces {:.1} kN (high) / {:.1} kN (low), k_n {:.3e} / {:.3e} N/m.\n", s.dof, s.real_modes, s.sturm_count, s.worst_residual, s.seconds.values().sum::<f64>(), base.contacts[0].input.normal_force_n / 1e3, base.contacts[1].input.normal_force_n / 1e3, base.contacts[0].normal_stiffness_n_per_m, base.contacts[1].normal_stiffness_n_per_m);
     let _ = writeln!(doc, "| | unstable modes |\n|---|---|\n| paper | ≈ 500 Hz (499.41 / 501.31 Hz), ξ = −0.02614, low rail and its wheel only |\n| ours | {} |\n", unstable_list(&base));
@@ -142,9 +142,9 @@ fn main() {
     let _ = writeln!(doc, "### Lateral creep signs (Fig. 4 geometry, α = 0)\n\n| sign high | sign low | unstable modes |\n|---|---|---|");
     for (sh, sl) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
         let mut op = fig4;
-        op.high.lateral_creep_sign = sh;
-        op.low.lateral_creep_sign = sl;
-        let row = match prepared.analyse(config.mu, &op) {
+        op.high.lateral_creep = corrugation::stability::Sign::of(sh);
+        op.low.lateral_creep = corrugation::stability::Sign::of(sl);
+        let row = match prepared.analyse(&op.with_mu(config.mu)) {
             Ok(r) => unstable_list(&r),
             Err(e) => format!("not analysed: {e}"),
         };
@@ -158,9 +158,9 @@ fn main() {
     let reversed_prepared = prepare(&reversed, &fig4, "reversed dish");
     for (sh, sl) in [(1.0, 1.0), (1.0, -1.0)] {
         let mut op = fig4;
-        op.high.lateral_creep_sign = sh;
-        op.low.lateral_creep_sign = sl;
-        let row = match reversed_prepared.analyse(config.mu, &op) {
+        op.high.lateral_creep = corrugation::stability::Sign::of(sh);
+        op.low.lateral_creep = corrugation::stability::Sign::of(sl);
+        let row = match reversed_prepared.analyse(&op.with_mu(config.mu)) {
             Ok(r) => unstable_list(&r),
             Err(e) => format!("not analysed: {e}"),
         };
@@ -176,10 +176,14 @@ fn main() {
 
     // The paper's curve end to end: curving → the leading wheelset's contacts (at the
     // curving's points) → the stability analysis.
-    let (curve_op, _) =
-        curve_operating_point(&Vehicle::default(), &Curve::paper()).expect("curving");
+    let (curve_op, _) = curve_operating_point(
+        &Vehicle::default(),
+        &Curve::paper(),
+        corrugation::stability::StabilityConfig::default().mu,
+    )
+    .expect("curving");
     let curve_report = prepare(&config, &curve_op, "the paper's curve")
-        .analyse(config.mu, &curve_op)
+        .analyse(&curve_op.with_mu(config.mu))
         .expect("the paper's curve");
     let coupling = curve_report
         .coupling
@@ -196,16 +200,16 @@ fn main() {
             )
         })
         .unwrap_or_default();
-    let _ = writeln!(doc, "## The paper's curve end to end (R 300 m, 70 km/h, 100 mm cant)\n\nThe default vehicle's quasi-static curving gives the leading wheelset δ {:.2}° / {:.2}°, N {:.1} / {:.1} kN, α {:.1}° / {:.1}°, contacts at {:.1} / {:.1} mm on the wheel profile (`corrugation run --in-process`).\n\n| | unstable modes | least-damped mode: wavelength v/f, coupling |\n|---|---|---|\n| paper | ≈ 500 Hz on the low rail (its Fig. 4 is this curve's Simpack point) | |\n| ours | {} | {:.1} mm; {coupling} |\n", curve_op.high.contact_angle_deg, curve_op.low.contact_angle_deg, curve_op.high.normal_force_n.unwrap_or(0.0) / 1e3, curve_op.low.normal_force_n.unwrap_or(0.0) / 1e3, curve_op.high.traction_angle_deg, curve_op.low.traction_angle_deg, curve_op.high.wheel_position_m.unwrap_or(f64::NAN) * 1e3, curve_op.low.wheel_position_m.unwrap_or(f64::NAN) * 1e3, unstable_list(&curve_report), curve_report.wavelength_at_min_m * 1e3);
+    let _ = writeln!(doc, "## The paper's curve end to end (R 300 m, 70 km/h, 100 mm cant)\n\nThe default vehicle's quasi-static curving gives the leading wheelset δ {:.2}° / {:.2}°, N {:.1} / {:.1} kN, α {:.1}° / {:.1}°, contacts at {:.1} / {:.1} mm on the wheel profile (`corrugation run --in-process`).\n\n| | unstable modes | least-damped mode: wavelength v/f, coupling |\n|---|---|---|\n| paper | ≈ 500 Hz on the low rail (its Fig. 4 is this curve's Simpack point) | |\n| ours | {} | {:.1} mm; {coupling} |\n", curve_op.high.contact_angle_deg(), curve_op.low.contact_angle_deg(), curve_op.high.normal_force.given().unwrap_or(0.0) / 1e3, curve_op.low.normal_force.given().unwrap_or(0.0) / 1e3, curve_op.high.traction_angle_deg(), curve_op.low.traction_angle_deg(), curve_op.high.wheel_position_m.unwrap_or(f64::NAN) * 1e3, curve_op.low.wheel_position_m.unwrap_or(f64::NAN) * 1e3, unstable_list(&curve_report), curve_report.wavelength_at_min_m * 1e3);
     save(&doc);
 
     let _ = writeln!(doc, "## Fig. 10 (δ 37.02° / 1.53°, α = 0 … 90°)\n\nPaper: two unstable modes at α = 0°; the least ξ rises and the count falls as α grows; none at 90°.\n\n| α (deg) | unstable | least ξ | f at least ξ (Hz) | our unstable modes |\n|---|---|---|---|---|");
     let mut fig10_panels = Vec::new();
     for alpha in [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0] {
         let mut op = fig4;
-        op.high.traction_angle_deg = alpha;
-        op.low.traction_angle_deg = alpha;
-        let r = prepared.analyse(config.mu, &op).expect("Fig. 10");
+        op.high.traction_angle_rad = f64::to_radians(alpha);
+        op.low.traction_angle_rad = f64::to_radians(alpha);
+        let r = prepared.analyse(&op.with_mu(config.mu)).expect("Fig. 10");
         let _ = writeln!(
             doc,
             "| {alpha:.0} | {} | {:.5} | {:.1} | {} |",
@@ -229,7 +233,7 @@ fn main() {
     for (label, high, low, paper) in FIG6 {
         let op = point(high, low);
         let r = prepare(&config, &op, label)
-            .analyse(config.mu, &op)
+            .analyse(&op.with_mu(config.mu))
             .expect("Fig. 6");
         let _ = writeln!(
             doc,
@@ -283,7 +287,7 @@ fn main() {
     for (label, variant) in variants.iter().skip(1) {
         let t = std::time::Instant::now();
         let r = prepare(variant, &fig4, label)
-            .analyse(variant.mu, &fig4)
+            .analyse(&fig4.with_mu(variant.mu))
             .expect("variant");
         let _ = writeln!(
             doc,

@@ -14,7 +14,8 @@ fn main() {
         None => StabilityConfig::default(),
     };
     let t = std::time::Instant::now();
-    let built = build_stability_model(&config, &OperatingPoint::paper_fig4()).expect("model");
+    let built = build_stability_model(&config, &OperatingPoint::paper_fig4().with_mu(config.mu))
+        .expect("model");
     let system = built.model.assemble().expect("assembly");
     println!(
         "build + assembly {:.2} s: {} nodes, {} hexahedra, {} beams, {} DOF",

@@ -35,8 +35,8 @@ fn main() {
     };
     let base = OperatingPoint::paper_fig4();
     let t = std::time::Instant::now();
-    let prepared =
-        PreparedAnalysis::new(&config, &base, &mut |_| {}).expect("the Fig. 4 model builds");
+    let prepared = PreparedAnalysis::new(&config, &base.with_mu(config.mu), &mut |_| {})
+        .expect("the Fig. 4 model builds");
     let prepare_seconds = t.elapsed().as_secs_f64();
     let t = std::time::Instant::now();
     let alphas: Vec<f64> = (0..=6).map(|k| 15.0 * k as f64).collect();
@@ -44,10 +44,10 @@ fn main() {
         .par_iter()
         .map(|&alpha| {
             let mut op = base;
-            op.high.traction_angle_deg = alpha;
-            op.low.traction_angle_deg = alpha;
+            op.high.traction_angle_rad = f64::to_radians(alpha);
+            op.low.traction_angle_rad = f64::to_radians(alpha);
             prepared
-                .analyse(config.mu, &op)
+                .analyse(&op.with_mu(config.mu))
                 .unwrap_or_else(|e| panic!("α = {alpha}: {e}"))
         })
         .collect();

@@ -181,8 +181,8 @@ fn main() {
         for &dish in &dishes {
             let config = config_for(&base, dish, web, hub_extra);
             let t = std::time::Instant::now();
-            let report = PreparedAnalysis::new(&config, &op, &mut |_| {})
-                .and_then(|p| p.analyse(config.mu, &op))
+            let report = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
+                .and_then(|p| p.analyse(&op.with_mu(config.mu)))
                 .unwrap_or_else(|e| panic!("dish {dish} mm, web {web} mm: {e}"));
             let cell = Cell {
                 dish_mm: dish,

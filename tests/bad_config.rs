@@ -97,7 +97,9 @@ fn the_size_estimate_is_within_a_factor_two_of_the_built_model() {
     for text in ["", solid] {
         let config = StabilityConfig::from_toml_str(text).unwrap();
         let estimate = ModelSizeEstimate::of(&config).unwrap();
-        let built = build_stability_model(&config, &OperatingPoint::paper_fig4()).unwrap();
+        let built =
+            build_stability_model(&config, &OperatingPoint::paper_fig4().with_mu(config.mu))
+                .unwrap();
         let equations = built.model.assemble().unwrap().size() as f64;
         let ratio = estimate.equations / equations;
         eprintln!(

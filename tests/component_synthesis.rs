@@ -193,8 +193,8 @@ fn wheelset_track_synthesis_matches_the_whole_model_lanczos() {
         .iter()
         .map(|&method| {
             let config = small_config(method);
-            PreparedAnalysis::new(&config, &op, &mut |_| {})
-                .and_then(|p| p.analyse(config.mu, &op))
+            PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
+                .and_then(|p| p.analyse(&op.with_mu(config.mu)))
                 .unwrap()
         })
         .collect();

@@ -19,8 +19,9 @@ mod common;
 use corrugation::eigen::{complex_modes, real_modes, RealModeSettings};
 use corrugation::fe::discrete::{FrictionCoupling, PointMass, SpringDashpot};
 use corrugation::fe::{Model, NodeKind};
-use corrugation::stability::contact::{creep_direction, WheelContactInput};
+use corrugation::stability::contact::creep_direction;
 use corrugation::stability::coupling::{friction_angle_rad, inside, window, ContactCoupling};
+use corrugation::stability::{NormalForce, Sign, WheelPoint};
 use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityReport};
 use corrugation::wheelset::Side;
 
@@ -45,14 +46,15 @@ struct Contact {
 }
 
 impl Contact {
-    fn input(&self) -> WheelContactInput {
-        WheelContactInput {
-            contact_angle_deg: self.delta_deg,
-            normal_force_n: 1.0,
-            traction_angle_deg: self.alpha_deg,
-            lateral_creep_sign: self.lateral_sign,
-            longitudinal_creep_sign: 1.0,
+    fn input(&self) -> WheelPoint {
+        WheelPoint {
+            contact_angle_rad: self.delta_deg.to_radians(),
+            traction_angle_rad: self.alpha_deg.to_radians(),
+            lateral_creep: Sign::of(self.lateral_sign),
+            longitudinal_creep: Sign::Plus,
             saturation: self.saturation,
+            normal_force: NormalForce::Given(1.0),
+            wheel_position_m: None,
         }
     }
 
@@ -332,7 +334,7 @@ fn prepare_in(dish_m: Option<f64>, solver_lines: &str) -> (f64, PreparedAnalysis
         config.wheelset.wheel = corrugation::wheelset::catalog::generic().with_dish_m(dish);
     }
     let op = OperatingPoint::paper_fig4();
-    let prepared = PreparedAnalysis::new(&config, &op, &mut |_| {}).unwrap();
+    let prepared = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {}).unwrap();
     (config.mu, prepared)
 }
 
@@ -340,7 +342,7 @@ fn prepare_in(dish_m: Option<f64>, solver_lines: &str) -> (f64, PreparedAnalysis
 fn the_fe_models_coupling_block_matches_its_verdict_at_fig4() {
     let (mu, prepared) = prepare(None);
     let mut op = OperatingPoint::paper_fig4();
-    let report = prepared.analyse(mu, &op).unwrap();
+    let report = prepared.analyse(&op.with_mu(mu)).unwrap();
     assert_eq!(
         consistent("fig4", &report),
         Some(true),
@@ -348,8 +350,8 @@ fn the_fe_models_coupling_block_matches_its_verdict_at_fig4() {
     );
     // The low wheel's lateral creep reversed mirrors its window about tan δ: c = 0.032 is
     // then outside (−0.39, 0.027) and the low wheel's mode must not be unstable.
-    op.low.lateral_creep_sign = -1.0;
-    let mirrored = prepared.analyse(mu, &op).unwrap();
+    op.low.lateral_creep = corrugation::stability::Sign::of(-1.0);
+    let mirrored = prepared.analyse(&op.with_mu(mu)).unwrap();
     let k = mirrored.coupling.expect("coupling");
     assert!(
         k.low.window_max < 0.03 && k.low.window_min < 0.0,
@@ -369,9 +371,9 @@ fn the_fe_models_coupling_block_matches_its_verdict_at_fig4() {
     ] {
         let w = window(
             contact.side,
-            contact.input.contact_angle_deg.to_radians(),
-            friction_angle_rad(report.config.mu, contact.input.saturation, 0.0),
-            contact.input.lateral_creep_sign,
+            contact.input.wheel.contact_angle_rad,
+            friction_angle_rad(report.config.mu, contact.input.wheel.saturation, 0.0),
+            contact.input.wheel.lateral_creep.value(),
         );
         assert_eq!((c.window_min, c.window_max), w);
         assert!(c.dc_da_per_m.is_some() && c.shift_to_edge_m.is_some());
@@ -397,7 +399,9 @@ fn a_dish_sweep_agrees_with_the_computed_verdict_where_the_mode_is_isolated() {
         // From 300 Hz: the band then holds the wheel's n = 2 mode (≈ 430 Hz) but not the
         // 168 Hz wheelset mode that is least damped at +40 mm once the wheel mode is stable.
         let (mu, prepared) = prepare_in(Some(dish_mm as f64 * 1e-3), "f_min_hz = 300.0\n");
-        let report = prepared.analyse(mu, &OperatingPoint::paper_fig4()).unwrap();
+        let report = prepared
+            .analyse(&OperatingPoint::paper_fig4().with_mu(mu))
+            .unwrap();
         match consistent(&format!("{dish_mm}"), &report) {
             Some(false) => disagreements.push(dish_mm),
             Some(true) => {

@@ -25,7 +25,8 @@ fn check(
     tolerance: f64,
     label: &str,
 ) -> usize {
-    let built = build_stability_model(config, &OperatingPoint::paper_fig4()).unwrap();
+    let built =
+        build_stability_model(config, &OperatingPoint::paper_fig4().with_mu(config.mu)).unwrap();
     let system = built.model.assemble().unwrap();
     let in_wheelset = wheelset_equations(&built, &system);
     let keep: Vec<bool> = in_wheelset.iter().map(|&w| !w).collect();

@@ -24,8 +24,9 @@ fn least(report: &StabilityReport) -> &ModeReport {
 fn fig4_is_a_low_rail_and_wheel_instability_near_500_hz_that_lateral_creep_drives() {
     let op = OperatingPoint::paper_fig4();
     let config = StabilityConfig::default();
-    let prepared = PreparedAnalysis::new(&config, &op, &mut |_| {}).expect("default model");
-    let report = prepared.analyse(config.mu, &op).expect("Fig. 4");
+    let prepared =
+        PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {}).expect("default model");
+    let report = prepared.analyse(&op.with_mu(config.mu)).expect("Fig. 4");
     assert_eq!(report.solve.sturm_count, report.solve.real_modes);
     for m in report.modes.iter().filter(|m| m.unstable) {
         println!(
@@ -57,14 +58,14 @@ fn fig4_is_a_low_rail_and_wheel_instability_near_500_hz_that_lateral_creep_drive
 
     // Without friction nothing is unstable; the least ξ rises with the traction angle
     // (Fig. 10) and pure longitudinal creep (α = 90°) is stable.
-    let frictionless = prepared.analyse(0.0, &op).expect("μ = 0");
+    let frictionless = prepared.analyse(&op.with_mu(0.0)).expect("μ = 0");
     assert_eq!(frictionless.n_unstable, 0, "μ = 0");
     let mut previous = f64::NEG_INFINITY;
     for alpha in [0.0, 30.0, 60.0, 90.0] {
         let mut at = op;
-        at.high.traction_angle_deg = alpha;
-        at.low.traction_angle_deg = alpha;
-        let r = prepared.analyse(config.mu, &at).expect("α");
+        at.high.traction_angle_rad = f64::to_radians(alpha);
+        at.low.traction_angle_rad = f64::to_radians(alpha);
+        let r = prepared.analyse(&at.with_mu(config.mu)).expect("α");
         println!(
             "α {alpha}°: {} unstable, ξ_min {:.5}",
             r.n_unstable, r.min_damping_ratio
@@ -82,7 +83,12 @@ fn the_papers_curve_end_to_end_names_the_low_rail_between_400_and_600_hz() {
     use corrugation::run::{analyse_in_process, verdict};
     use corrugation::stability::curve_operating_point;
     use corrugation_vehicle::vehicle::{Curve, Vehicle};
-    let (op, _) = curve_operating_point(&Vehicle::default(), &Curve::paper()).expect("curving");
+    let (op, _) = curve_operating_point(
+        &Vehicle::default(),
+        &Curve::paper(),
+        corrugation::stability::StabilityConfig::default().mu,
+    )
+    .expect("curving");
     // End to end the contacts sit where the curving found them.
     assert!(op.high.wheel_position_m.is_some() && op.low.wheel_position_m.is_some());
     let config = StabilityConfig::default();

@@ -20,9 +20,9 @@ fn states() -> Vec<(f64, OperatingPoint)> {
         for alpha in [0.0, 30.0, 90.0] {
             for sign in [1.0, -1.0] {
                 let mut op = OperatingPoint::paper_fig4();
-                op.high.traction_angle_deg = alpha;
-                op.low.traction_angle_deg = alpha;
-                op.low.longitudinal_creep_sign = sign;
+                op.high.traction_angle_rad = f64::to_radians(alpha);
+                op.low.traction_angle_rad = f64::to_radians(alpha);
+                op.low.longitudinal_creep = corrugation::stability::Sign::of(sign);
                 states.push((mu, op));
             }
         }
@@ -64,14 +64,18 @@ fn assert_same_modes(fast: &StabilityReport, dense: &StabilityReport, what: &str
 #[test]
 fn low_rank_update_equals_the_dense_solve_and_reduced_shares_equal_full_ones() {
     let config = small_config();
-    let fast = PreparedAnalysis::new(&config, &OperatingPoint::paper_fig4(), &mut |_| {})
-        .expect("prepared analysis");
+    let fast = PreparedAnalysis::new(
+        &config,
+        &OperatingPoint::paper_fig4().with_mu(config.mu),
+        &mut |_| {},
+    )
+    .expect("prepared analysis");
     let fast_reports: Vec<(StabilityReport, StabilityReport)> = states()
         .iter()
         .map(|(mu, op)| {
             (
-                fast.analyse(*mu, op).expect("low-rank analysis"),
-                fast.analyse_with(*mu, op, ShareScope::UnstableAndLeastDamped)
+                fast.analyse(&op.with_mu(*mu)).expect("low-rank analysis"),
+                fast.analyse_with(&op.with_mu(*mu), ShareScope::UnstableAndLeastDamped)
                     .expect("reduced analysis"),
             )
         })
@@ -81,14 +85,15 @@ fn low_rank_update_equals_the_dense_solve_and_reduced_shares_equal_full_ones() {
     for ((mu, op), (full, reduced)) in states().iter().zip(&fast_reports) {
         let what = format!(
             "μ {mu}, α {}, sign {}",
-            op.high.traction_angle_deg, op.low.longitudinal_creep_sign
+            op.high.traction_angle_deg(),
+            op.low.longitudinal_creep.value()
         );
         assert!(
             full.solve.complex_solver.starts_with("low_rank_update"),
             "{what}: solved by {}",
             full.solve.complex_solver
         );
-        let reference = dense.analyse(*mu, op).expect("dense analysis");
+        let reference = dense.analyse(&op.with_mu(*mu)).expect("dense analysis");
         assert_eq!(reference.solve.complex_solver, "dense");
         assert_same_modes(full, &reference, &what);
         // Shares are computed from the same eigenvectors up to a scale: equal to rounding, but
@@ -182,30 +187,32 @@ fn complex_mode_method_is_a_solver_setting() {
 fn normal_force_changes_on_the_prepared_basis_match_a_rebuild() {
     let config = small_config();
     let base = OperatingPoint::paper_fig4();
-    let prepared = PreparedAnalysis::new(&config, &base, &mut |_| {}).expect("prepared analysis");
+    let prepared = PreparedAnalysis::new(&config, &base.with_mu(config.mu), &mut |_| {})
+        .expect("prepared analysis");
     let mut cases = Vec::new();
     for (high, low) in [(60_000.0, 95_000.0), (120_000.0, 50_000.0)] {
         let mut op = base;
-        op.high.normal_force_n = Some(high);
-        op.low.normal_force_n = Some(low);
+        op.high.normal_force = corrugation::stability::NormalForce::Given(high);
+        op.low.normal_force = corrugation::stability::NormalForce::Given(low);
         cases.push((0.3, op));
     }
     let mut op = base;
-    op.high.traction_angle_deg = 45.0;
-    op.low.traction_angle_deg = 45.0;
+    op.high.traction_angle_rad = f64::to_radians(45.0);
+    op.low.traction_angle_rad = f64::to_radians(45.0);
     cases.push((0.5, op));
     for (mu, op) in &cases {
         let mut point_config = config.clone();
         point_config.mu = *mu;
         assert!(prepared.reusable_for(&point_config, op));
         let fast = prepared
-            .analyse_with(*mu, op, ShareScope::UnstableAndLeastDamped)
+            .analyse_with(&op.with_mu(*mu), ShareScope::UnstableAndLeastDamped)
             .expect("re-analysis");
         assert!(fast.solve.complex_solver.starts_with("low_rank_update"));
         assert!(fast.solve.residual_modes > 0);
-        let rebuilt = PreparedAnalysis::new(&point_config, op, &mut |_| {})
-            .and_then(|p| p.analyse_with(*mu, op, ShareScope::UnstableAndLeastDamped))
-            .expect("rebuild");
+        let rebuilt =
+            PreparedAnalysis::new(&point_config, &op.with_mu(point_config.mu), &mut |_| {})
+                .and_then(|p| p.analyse_with(&op.with_mu(*mu), ShareScope::UnstableAndLeastDamped))
+                .expect("rebuild");
         let what = format!(
             "μ {mu}, N {:.0}/{:.0} N",
             rebuilt.contacts[0].input.normal_force_n, rebuilt.contacts[1].input.normal_force_n
@@ -262,7 +269,8 @@ fn assert_matches_rebuild(fast: &StabilityReport, rebuilt: &StabilityReport, wha
 fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuild() {
     let config = small_config();
     let base = OperatingPoint::paper_fig4();
-    let prepared = PreparedAnalysis::new(&config, &base, &mut |_| {}).expect("prepared analysis");
+    let prepared = PreparedAnalysis::new(&config, &base.with_mu(config.mu), &mut |_| {})
+        .expect("prepared analysis");
     let mut cases = Vec::new();
     for (high, low) in [
         (-1.0, 0.0),
@@ -272,14 +280,15 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
         (0.5, -0.2),
     ] {
         let mut op = base;
-        op.high.contact_angle_deg += high;
-        op.low.contact_angle_deg += low;
+        op.high.contact_angle_rad = (op.high.contact_angle_deg() + high).to_radians();
+        op.low.contact_angle_rad = (op.low.contact_angle_deg() + low).to_radians();
         cases.push(op);
     }
     let what = |op: &OperatingPoint| {
         format!(
             "δ {}°/{}°",
-            op.high.contact_angle_deg, op.low.contact_angle_deg
+            op.high.contact_angle_deg(),
+            op.low.contact_angle_deg()
         )
     };
     let mut fast_reports = Vec::new();
@@ -287,7 +296,7 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
         let what = what(op);
         assert!(prepared.reusable_for(&config, op), "{what}");
         let fast = prepared
-            .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
+            .analyse_with(&op.with_mu(config.mu), ShareScope::UnstableAndLeastDamped)
             .expect("re-analysis");
         assert!(
             fast.solve.complex_solver.starts_with("low_rank_update"),
@@ -295,8 +304,10 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
             fast.solve.complex_solver
         );
         assert!(fast.solve.complex_residual < 1e-8, "{what}");
-        let rebuilt = PreparedAnalysis::new(&config, op, &mut |_| {})
-            .and_then(|p| p.analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped))
+        let rebuilt = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
+            .and_then(|p| {
+                p.analyse_with(&op.with_mu(config.mu), ShareScope::UnstableAndLeastDamped)
+            })
             .expect("rebuild");
         for (a, b) in fast.contacts.iter().zip(&rebuilt.contacts) {
             assert_eq!(a.input, b.input, "{what}: the same contact inputs");
@@ -309,17 +320,17 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
     // contact moves ≈ 32 mm onto the tread, the low one from +21.7 to +11.6 mm, the other root
     // of its 1.53°) moves the contacts onto other tread elements: it needs a new model.
     let mut moved = base;
-    moved.high.contact_angle_deg = 3.0;
+    moved.high.contact_angle_rad = f64::to_radians(3.0);
     assert!(!prepared.reusable_for(&config, &moved));
     let error = prepared
-        .analyse(config.mu, &moved)
+        .analyse(&moved.with_mu(config.mu))
         .expect_err("contact moved off its nodes");
     assert!(error.contains("mesh nodes"), "{error}");
     // The same basis solved densely.
     let dense = prepared.with_complex_method(ComplexModeMethod::Dense);
     for (op, fast) in cases.iter().zip(&fast_reports) {
         let same_basis = dense
-            .analyse_with(config.mu, op, ShareScope::UnstableAndLeastDamped)
+            .analyse_with(&op.with_mu(config.mu), ShareScope::UnstableAndLeastDamped)
             .expect("dense re-analysis");
         assert_same_modes(fast, &same_basis, &what(op));
     }

@@ -18,14 +18,15 @@ fn least(report: &StabilityReport) -> f64 {
 fn friction_drives_the_instability_and_traction_angle_weakens_it() {
     let config = small_config();
     let op = OperatingPoint::paper_fig4();
-    let prepared = PreparedAnalysis::new(&config, &op, &mut |_| {}).expect("analysis");
-    let frictionless = prepared.analyse(0.0, &op).unwrap();
+    let prepared =
+        PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {}).expect("analysis");
+    let frictionless = prepared.analyse(&op.with_mu(0.0)).unwrap();
     assert_eq!(frictionless.n_unstable, 0, "μ = 0: no unstable mode");
     assert!(
         frictionless.modes.iter().all(|m| m.damping_ratio > -1e-9),
         "μ = 0: every ξ ≥ 0"
     );
-    let saturated = prepared.analyse(config.mu, &op).unwrap();
+    let saturated = prepared.analyse(&op.with_mu(config.mu)).unwrap();
     println!(
         "α = 0: {} unstable, least ξ {:.5} at {:.1} Hz",
         saturated.n_unstable, saturated.min_damping_ratio, saturated.frequency_at_min_hz
@@ -37,9 +38,9 @@ fn friction_drives_the_instability_and_traction_angle_weakens_it() {
     let mut previous = f64::NEG_INFINITY;
     for alpha in [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0] {
         let mut point = op;
-        point.high.traction_angle_deg = alpha;
-        point.low.traction_angle_deg = alpha;
-        let report = prepared.analyse(config.mu, &point).unwrap();
+        point.high.traction_angle_rad = f64::to_radians(alpha);
+        point.low.traction_angle_rad = f64::to_radians(alpha);
+        let report = prepared.analyse(&point.with_mu(config.mu)).unwrap();
         println!(
             "α = {alpha:>4}°: {} unstable, least ξ {:.6}",
             report.n_unstable,
@@ -57,20 +58,20 @@ fn friction_drives_the_instability_and_traction_angle_weakens_it() {
 fn swapping_high_and_low_contacts_mirrors_the_shares() {
     let config = small_config();
     let mut op = OperatingPoint::paper_fig4();
-    op.high.normal_force_n = Some(90_000.0);
-    op.low.normal_force_n = Some(75_000.0);
+    op.high.normal_force = corrugation::stability::NormalForce::Given(90_000.0);
+    op.low.normal_force = corrugation::stability::NormalForce::Given(75_000.0);
     let mut mirrored = op;
     std::mem::swap(&mut mirrored.high, &mut mirrored.low);
     // The mirror image y → −y turns a force toward the high rail into one toward the low rail.
-    mirrored.high.lateral_creep_sign = -op.low.lateral_creep_sign;
-    mirrored.low.lateral_creep_sign = -op.high.lateral_creep_sign;
-    let a = PreparedAnalysis::new(&config, &op, &mut |_| {})
+    mirrored.high.lateral_creep = corrugation::stability::Sign::of(-op.low.lateral_creep.value());
+    mirrored.low.lateral_creep = corrugation::stability::Sign::of(-op.high.lateral_creep.value());
+    let a = PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {})
         .unwrap()
-        .analyse(config.mu, &op)
+        .analyse(&op.with_mu(config.mu))
         .unwrap();
-    let b = PreparedAnalysis::new(&config, &mirrored, &mut |_| {})
+    let b = PreparedAnalysis::new(&config, &mirrored.with_mu(config.mu), &mut |_| {})
         .unwrap()
-        .analyse(config.mu, &mirrored)
+        .analyse(&mirrored.with_mu(config.mu))
         .unwrap();
     assert_eq!(a.modes.len(), b.modes.len());
     for (x, y) in a.modes.iter().zip(&b.modes) {
@@ -109,12 +110,12 @@ fn swapping_high_and_low_contacts_mirrors_the_shares() {
 fn bad_operating_points_are_errors() {
     let config = small_config();
     let mut op = OperatingPoint::paper_fig4();
-    op.high.contact_angle_deg = 80.0;
-    assert!(PreparedAnalysis::new(&config, &op, &mut |_| {}).is_err());
+    op.high.contact_angle_rad = f64::to_radians(80.0);
+    assert!(PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {}).is_err());
     let mut op = OperatingPoint::paper_fig4();
-    op.low.normal_force_n = Some(-5.0);
-    op.high.normal_force_n = Some(80_000.0);
-    assert!(PreparedAnalysis::new(&config, &op, &mut |_| {}).is_err());
+    op.low.normal_force = corrugation::stability::NormalForce::Given(-5.0);
+    op.high.normal_force = corrugation::stability::NormalForce::Given(80_000.0);
+    assert!(PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {}).is_err());
     assert!(StabilityConfig::from_toml_str("[track]\nnot_a_key = 1\n").is_err());
     assert!(StabilityConfig::from_toml_str("mu = -0.1\n").is_err());
 }

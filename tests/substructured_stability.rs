@@ -46,8 +46,9 @@ fn analyse(
     op: &OperatingPoint,
 ) -> (PreparedAnalysis, StabilityReport, Vec<Progress>) {
     let mut reports = Vec::new();
-    let prepared = PreparedAnalysis::new(config, op, &mut |p| reports.push(p)).unwrap();
-    let report = prepared.analyse(config.mu, op).unwrap();
+    let prepared =
+        PreparedAnalysis::new(config, &op.with_mu(config.mu), &mut |p| reports.push(p)).unwrap();
+    let report = prepared.analyse(&op.with_mu(config.mu)).unwrap();
     (prepared, report, reports)
 }
 
@@ -173,8 +174,8 @@ fn substructured_solid_track_matches_the_whole_model_lanczos() {
 fn substructured_reanalysis_and_a_basis_without_shapes() {
     let op = OperatingPoint::paper_fig4();
     let mut moved = op;
-    moved.low.contact_angle_deg += 0.2;
-    moved.high.traction_angle_deg = 30.0;
+    moved.low.contact_angle_rad = (moved.low.contact_angle_deg() + 0.2).to_radians();
+    moved.high.traction_angle_rad = f64::to_radians(30.0);
     let lanczos = PreparedAnalysis::new(
         &config(RealModeMethod::Lanczos, "beam", 2),
         &op,
@@ -182,15 +183,16 @@ fn substructured_reanalysis_and_a_basis_without_shapes() {
     )
     .unwrap();
     let with_shapes = config(RealModeMethod::Substructured, "beam", 2);
-    let sub = PreparedAnalysis::new(&with_shapes, &op, &mut |_| {}).unwrap();
+    let sub =
+        PreparedAnalysis::new(&with_shapes, &op.with_mu(with_shapes.mu), &mut |_| {}).unwrap();
     assert!(
         sub.reusable_for(&with_shapes, &moved),
         "the moved contact stays on its nodes"
     );
     // A contact angle and a traction angle changed on each prepared basis.
     let (a, b) = (
-        lanczos.analyse(0.3, &moved).unwrap(),
-        sub.analyse(0.3, &moved).unwrap(),
+        lanczos.analyse(&moved.with_mu(0.3)).unwrap(),
+        sub.analyse(&moved.with_mu(0.3)).unwrap(),
     );
     let [f, xi_light, _, share_light, _] = differences(&a, &b);
     println!("re-analysed: worst relative f {f:.1e}; ξ {xi_light:.1e} (ξ < 0.05); shares {share_light:.1e}; least ξ {:.7} vs {:.7}", a.min_damping_ratio, b.min_damping_ratio);
@@ -200,10 +202,10 @@ fn substructured_reanalysis_and_a_basis_without_shapes() {
     // Without the substructures' shapes: the same modes, no shapes, and a warning.
     let mut without = with_shapes.clone();
     without.solver.substructures.keep_shapes = false;
-    let bare = PreparedAnalysis::new(&without, &op, &mut |_| {})
-        .and_then(|p| p.analyse(without.mu, &op))
+    let bare = PreparedAnalysis::new(&without, &op.with_mu(without.mu), &mut |_| {})
+        .and_then(|p| p.analyse(&op.with_mu(without.mu)))
         .unwrap();
-    let full = sub.analyse(with_shapes.mu, &op).unwrap();
+    let full = sub.analyse(&op.with_mu(with_shapes.mu)).unwrap();
     assert!(full.n_unstable > 0 && !full.unstable_shapes.is_empty());
     assert!(bare.unstable_shapes.is_empty());
     assert!(bare.warnings.iter().any(|w| w.contains("no mode shapes")));
@@ -216,8 +218,12 @@ fn substructured_reanalysis_and_a_basis_without_shapes() {
 fn substructures_need_a_track_long_enough_to_cut() {
     let mut config = config(RealModeMethod::Substructured, "beam", 2);
     config.solver.substructures.bays = 40;
-    let error =
-        PreparedAnalysis::new(&config, &OperatingPoint::paper_fig4(), &mut |_| {}).unwrap_err();
+    let error = PreparedAnalysis::new(
+        &config,
+        &OperatingPoint::paper_fig4().with_mu(config.mu),
+        &mut |_| {},
+    )
+    .unwrap_err();
     assert!(error.contains("too short"), "{error}");
     config.solver.substructures.bays = 0;
     assert!(config.validate().unwrap_err().contains("bays ≥ 1"));

@@ -21,7 +21,8 @@ use support::{cdylib, SMALL_CONFIG};
 use corrugation::fmi::archive::TempDir;
 use corrugation::fmi::package::package;
 use corrugation::fmi::ModelDescription;
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
+use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelPoint};
+use corrugation::wheelset::Side;
 
 /// Normal forces set as start values (N).
 const NORMAL_FORCES: [(&str, f64); 2] =
@@ -140,14 +141,24 @@ fn fmpy_validates_and_simulates_the_fmu_like_the_library() {
             .or_else(|| md.variable(name)?.start.as_ref()?.as_f64())
             .unwrap_or_else(|| panic!("no start value for {name}"))
     };
-    let wheel = |side: &str, alpha: f64| WheelInput {
-        contact_angle_deg: start(&format!("contactAngle{side}")),
-        traction_angle_deg: alpha,
-        lateral_creep_sign: start(&format!("lateralCreepSign{side}")),
-        longitudinal_creep_sign: start(&format!("longitudinalCreepSign{side}")),
-        saturation: start(&format!("saturation{side}")),
-        normal_force_n: Some(start(&format!("normalForce{side}"))),
-        wheel_position_m: None,
+    let wheel = |side: &str, alpha: f64| {
+        WheelPoint::from_degrees(
+            if side == "High" {
+                Side::High
+            } else {
+                Side::Low
+            },
+            start(&format!("contactAngle{side}")),
+            alpha,
+            [
+                start(&format!("lateralCreepSign{side}")),
+                start(&format!("longitudinalCreepSign{side}")),
+            ],
+            start(&format!("saturation{side}")),
+            Some(start(&format!("normalForce{side}"))),
+            None,
+        )
+        .unwrap()
     };
     let mut config = StabilityConfig::from_toml_str(SMALL_CONFIG).unwrap();
     config.track.track_length_m = 2.4;
@@ -155,10 +166,12 @@ fn fmpy_validates_and_simulates_the_fmu_like_the_library() {
         high: wheel("High", high),
         low: wheel("Low", low),
         speed_mps: start("speed"),
+        mu: config.mu,
     };
-    let prepared = PreparedAnalysis::new(&config, &op(0.0, 0.0), &mut |_| {}).unwrap();
+    let prepared =
+        PreparedAnalysis::new(&config, &op(0.0, 0.0).with_mu(config.mu), &mut |_| {}).unwrap();
     for &(t, high, low, n_unstable, xi) in &rows {
-        let report = prepared.analyse(config.mu, &op(high, low)).unwrap();
+        let report = prepared.analyse(&op(high, low)).unwrap();
         println!(
             "t = {t}: α {high}/{low} deg: fmpy nUnstable {n_unstable} ξmin {xi:.8}; library {} {:.8}",
             report.n_unstable, report.min_damping_ratio

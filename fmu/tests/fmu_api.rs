@@ -21,7 +21,7 @@ use support::capi::{callbacks, LogLine, Recorder};
 use support::SMALL_CONFIG;
 
 use corrugation::stability::{
-    OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
+    OperatingPoint, PreparedAnalysis, ShareScope, Sign, StabilityConfig, StabilityReport,
 };
 use corrugation_fmu::fmi2::*;
 use corrugation_fmu::variables::{default_operating_point, variable_by_name, variables, K_MODES};
@@ -293,8 +293,12 @@ fn reference() -> &'static (StabilityConfig, Mutex<PreparedAnalysis>) {
     static REFERENCE: OnceLock<(StabilityConfig, Mutex<PreparedAnalysis>)> = OnceLock::new();
     REFERENCE.get_or_init(|| {
         let config = StabilityConfig::from_toml_str(SMALL_CONFIG).unwrap();
-        let prepared =
-            PreparedAnalysis::new(&config, &default_operating_point(), &mut |_| {}).unwrap();
+        let prepared = PreparedAnalysis::new(
+            &config,
+            &default_operating_point().with_mu(config.mu),
+            &mut |_| {},
+        )
+        .unwrap();
         (config, Mutex::new(prepared))
     })
 }
@@ -305,7 +309,7 @@ fn reference_outputs(mu: f64, op: &OperatingPoint) -> Outputs {
     let mut config = config.clone();
     config.mu = mu;
     assert!(prepared.reusable_for(&config, op));
-    Outputs::of(&prepared.analyse(mu, op).unwrap())
+    Outputs::of(&prepared.analyse(&OperatingPoint { mu, ..*op }).unwrap())
 }
 
 #[test]
@@ -524,7 +528,13 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
     let doubts = prepared
         .lock()
         .unwrap()
-        .analyse_with(config.mu, &op, ShareScope::UnstableAndLeastDamped)
+        .analyse_with(
+            &OperatingPoint {
+                mu: config.mu,
+                ..op
+            },
+            ShareScope::UnstableAndLeastDamped,
+        )
         .unwrap()
         .warnings;
     for doubt in &doubts {
@@ -549,7 +559,8 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
     ] {
         assert_eq!(fmu.set_real(name, value), fmi2Status::Ok);
     }
-    (op.high.traction_angle_deg, op.low.traction_angle_deg) = (20.0, 10.0);
+    (op.high.traction_angle_rad, op.low.traction_angle_rad) =
+        (20.0_f64.to_radians(), 10.0_f64.to_radians());
     assert!(
         solved(unsafe { fmi2DoStep(fmu.c, 0.0, 0.5, 1) }),
         "{:?}",
@@ -571,7 +582,7 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
     ] {
         assert_eq!(fmu.set_real(name, value), fmi2Status::Ok);
     }
-    (op.low.saturation, op.high.lateral_creep_sign, op.speed_mps) = (0.8, -1.0, 15.0);
+    (op.low.saturation, op.high.lateral_creep, op.speed_mps) = (0.8, Sign::Minus, 15.0);
     assert!(solved(unsafe { fmi2DoStep(fmu.c, 0.5, 0.5, 0) }));
     assert!(fmu
         .events_since(mark)
@@ -626,11 +637,12 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
         .iter()
         .any(|e| e.contains("building the model")));
     let mut op3 = default_operating_point();
-    op3.high.contact_angle_deg = 3.0;
+    op3.high.contact_angle_rad = 3.0_f64.to_radians();
     let mut config = reference().0.clone();
     config.mu = 0.35;
-    let prepared3 = PreparedAnalysis::new(&config, &op3, &mut |_| {}).unwrap();
-    let direct = prepared3.analyse(0.35, &op3).unwrap();
+    let prepared3 = PreparedAnalysis::new(&config, &op3.with_mu(config.mu), &mut |_| {}).unwrap();
+    op3.mu = 0.35;
+    let direct = prepared3.analyse(&op3).unwrap();
     fmu.outputs()
         .assert_matches(&Outputs::of(&direct), "step 3");
 
@@ -644,8 +656,8 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
         .iter()
         .any(|e| e.contains("re-using")));
     let mut op4 = op3;
-    op4.high.contact_angle_deg = 3.1;
-    let moved = prepared3.analyse(0.35, &op4).unwrap();
+    op4.high.contact_angle_rad = 3.1_f64.to_radians();
+    let moved = prepared3.analyse(&op4).unwrap();
     assert!(moved.solve.complex_solver.starts_with("low_rank_update"));
     fmu.outputs().assert_matches(&Outputs::of(&moved), "step 4");
     let mut t = 0.0;
@@ -691,7 +703,7 @@ fn steps_match_the_library_and_reuse_the_prepared_modes() {
 fn four_threads_with_one_instance_each_give_the_results_of_one_thread() {
     let _serial = serial();
     let mut op = default_operating_point();
-    op.high.traction_angle_deg = 30.0;
+    op.high.traction_angle_rad = 30.0_f64.to_radians();
     let expected = reference_outputs(0.4, &op);
     let results: Vec<(Outputs, Outputs)> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..4)
@@ -793,8 +805,8 @@ fn default_normal_forces_are_the_wheelset_equilibrium_of_the_defaults() {
     .unwrap();
     let op = default_operating_point();
     let given = [
-        op.high.normal_force_n.unwrap(),
-        op.low.normal_force_n.unwrap(),
+        op.high.normal_force.given().unwrap(),
+        op.low.normal_force.given().unwrap(),
     ];
     for (contact, n) in built.contacts.iter().zip(given) {
         assert!(

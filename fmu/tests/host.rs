@@ -23,7 +23,8 @@ use support::{cdylib, workspace_root, SMALL_CONFIG};
 use corrugation::fmi::archive::{read_entries, write_zip, TempDir};
 use corrugation::fmi::package::package;
 use corrugation::fmi::{Causality, FmiError, Fmu, InstantiateOptions, Status, Value, VariableType};
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
+use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelPoint};
+use corrugation::wheelset::Side;
 
 /// Our FMU, packaged once per test process.
 fn packaged() -> &'static Path {
@@ -386,19 +387,30 @@ fn operating_point(fmu: &Fmu, set: &[(&str, f64)]) -> OperatingPoint {
             .or_else(|| md.variable(name)?.start.as_ref()?.as_f64())
             .unwrap_or_else(|| panic!("no start value for {name}"))
     };
-    let wheel = |side: &str| WheelInput {
-        contact_angle_deg: value(&format!("contactAngle{side}")),
-        traction_angle_deg: value(&format!("tractionAngle{side}")),
-        lateral_creep_sign: value(&format!("lateralCreepSign{side}")),
-        longitudinal_creep_sign: value(&format!("longitudinalCreepSign{side}")),
-        saturation: value(&format!("saturation{side}")),
-        normal_force_n: Some(value(&format!("normalForce{side}"))),
-        wheel_position_m: None,
+    let wheel = |side: &str| {
+        WheelPoint::from_degrees(
+            if side == "High" {
+                Side::High
+            } else {
+                Side::Low
+            },
+            value(&format!("contactAngle{side}")),
+            value(&format!("tractionAngle{side}")),
+            [
+                value(&format!("lateralCreepSign{side}")),
+                value(&format!("longitudinalCreepSign{side}")),
+            ],
+            value(&format!("saturation{side}")),
+            Some(value(&format!("normalForce{side}"))),
+            None,
+        )
+        .unwrap()
     };
     OperatingPoint {
         high: wheel("High"),
         low: wheel("Low"),
         speed_mps: value("speed"),
+        mu: value("mu"),
     }
 }
 
@@ -521,9 +533,10 @@ fn packaged_fmu_outputs_equal_the_library() {
             .as_ref()
             .is_some_and(|p| p.reusable_for(&config, &op))
         {
-            prepared = Some(PreparedAnalysis::new(&config, &op, &mut |_| {}).unwrap());
+            prepared =
+                Some(PreparedAnalysis::new(&config, &op.with_mu(config.mu), &mut |_| {}).unwrap());
         }
-        let report = prepared.as_ref().unwrap().analyse(config.mu, &op).unwrap();
+        let report = prepared.as_ref().unwrap().analyse(&op).unwrap();
 
         let fmu_warnings: Vec<String> = instance
             .take_log()

@@ -21,7 +21,8 @@ use support::{cdylib, deps_dir, workspace_root, SMALL_CONFIG};
 use corrugation::fmi::archive::{read_entries, TempDir};
 use corrugation::fmi::package::package;
 use corrugation::fmi::ModelDescription;
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelInput};
+use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelPoint};
+use corrugation::wheelset::Side;
 
 /// The `--quick` grid of the scripts, in their canonical row order (α outer, μ inner).
 const QUICK_POINTS: [(f64, f64); 4] = [(0.0, 0.3), (0.0, 0.5), (60.0, 0.3), (60.0, 0.5)];
@@ -136,25 +137,36 @@ fn parse_csv(text: &str) -> Vec<Row> {
 
 /// The operating point the FMU analyses: its inputs' start values with both traction
 /// angles `alpha`.
-fn operating_point(md: &ModelDescription, alpha: f64) -> OperatingPoint {
+fn operating_point(md: &ModelDescription, alpha: f64, mu: f64) -> OperatingPoint {
     let start = |name: &str| -> f64 {
         md.variable(name)
             .and_then(|v| v.start.as_ref()?.as_f64())
             .unwrap_or_else(|| panic!("no start value for {name}"))
     };
-    let wheel = |side: &str| WheelInput {
-        contact_angle_deg: start(&format!("contactAngle{side}")),
-        traction_angle_deg: alpha,
-        lateral_creep_sign: start(&format!("lateralCreepSign{side}")),
-        longitudinal_creep_sign: start(&format!("longitudinalCreepSign{side}")),
-        saturation: start(&format!("saturation{side}")),
-        normal_force_n: Some(start(&format!("normalForce{side}"))),
-        wheel_position_m: None,
+    let wheel = |side: &str| {
+        WheelPoint::from_degrees(
+            if side == "High" {
+                Side::High
+            } else {
+                Side::Low
+            },
+            start(&format!("contactAngle{side}")),
+            alpha,
+            [
+                start(&format!("lateralCreepSign{side}")),
+                start(&format!("longitudinalCreepSign{side}")),
+            ],
+            start(&format!("saturation{side}")),
+            Some(start(&format!("normalForce{side}"))),
+            None,
+        )
+        .unwrap()
     };
     OperatingPoint {
         high: wheel("High"),
         low: wheel("Low"),
         speed_mps: start("speed"),
+        mu,
     }
 }
 
@@ -219,10 +231,14 @@ fn fmpy_and_dask_sweeps_agree_with_each_other_and_the_library() {
     )
     .unwrap();
     let config = StabilityConfig::from_toml_str(SMALL_CONFIG).unwrap();
-    let prepared = PreparedAnalysis::new(&config, &operating_point(&md, 0.0), &mut |_| {})
-        .expect("the small model builds");
+    let prepared = PreparedAnalysis::new(
+        &config,
+        &operating_point(&md, 0.0, config.mu).with_mu(config.mu),
+        &mut |_| {},
+    )
+    .expect("the small model builds");
     for &(alpha, _, mu, n_unstable, xi) in &rows {
-        let report = prepared.analyse(mu, &operating_point(&md, alpha)).unwrap();
+        let report = prepared.analyse(&operating_point(&md, alpha, mu)).unwrap();
         println!(
             "α {alpha}° μ {mu}: sweep nUnstable {n_unstable} ξmin {xi:.10}; library {} {:.10}",
             report.n_unstable, report.min_damping_ratio

@@ -200,9 +200,9 @@ fn inputs_the_fmu_refuses_are_one_line_errors() {
     let dir = TempDir::new("corrugation-run-bad").unwrap();
     let (fmu, config) = setup(&dir);
     let mut op = OperatingPoint::paper_fig4();
-    op.high.normal_force_n = Some(90e3);
-    op.low.normal_force_n = Some(70e3);
-    op.high.contact_angle_deg = 80.0;
+    op.high.normal_force = corrugation::stability::NormalForce::Given(90e3);
+    op.low.normal_force = corrugation::stability::NormalForce::Given(70e3);
+    op.high.contact_angle_rad = f64::to_radians(80.0);
     let request = FmuRequest {
         fmu: &fmu,
         config_file: Some(&config),
@@ -218,8 +218,8 @@ fn inputs_the_fmu_refuses_are_one_line_errors() {
     );
     assert_eq!(e.lines().count(), 1, "{e}");
     // Without normal forces the FMU route refuses before the FMU is called.
-    op.high.contact_angle_deg = 37.0;
-    op.low.normal_force_n = None;
+    op.high.contact_angle_rad = f64::to_radians(37.0);
+    op.low.normal_force = corrugation::stability::NormalForce::Equilibrium;
     let e = analyse_with_fmu(&request, &small, &op).unwrap_err();
     assert!(e.contains("low wheel's normal force"), "{e}");
     // Host-side checks come first: a configuration the FMU would refuse at

@@ -221,8 +221,8 @@ fn curve_to_stability_agrees_with_corrugation_run_in_our_master_and_in_fmpy() {
         reference.stability.n_unstable as f64,
         reference.stability.min_damping_ratio,
         reference.stability.frequency_at_min_hz,
-        reference.operating_point.high.contact_angle_deg,
-        reference.operating_point.low.normal_force_n.unwrap(),
+        reference.operating_point.high.contact_angle_deg(),
+        reference.operating_point.low.normal_force.given().unwrap(),
     ];
     println!("corrugation run: {expected:?}");
     assert!(expected[0] >= 1.0, "the paper's curve has an unstable mode");

@@ -21,24 +21,40 @@ use crate::wheelset::Side;
 /// Standard gravity (m/s²).
 pub const GRAVITY_M_S2: f64 = 9.80665;
 
-/// An angle (rad) in degrees for a report or an FMU input: of the values within two ulps of
-/// `rad.to_degrees()` that map back to `rad` exactly (`to_radians`), the one with the shortest
-/// decimal form, so that a point given as 30° reports 30, not 29.999999999999996, and the
-/// degrees handed on give the same radians again. Degrees appear only at the edges.
+/// An angle (rad) in degrees for a report or an FMU input, chosen among the values within two
+/// ulps of `rad.to_degrees()` that map back to `rad` exactly (`to_radians`): the shortest if it
+/// has at most 15 significant digits (a point given as 30° reports 30, not
+/// 29.999999999999996), else `rad.to_degrees()` itself (a full-precision angle, such as the
+/// curving's, keeps its digits). Either way the degrees handed on give the same radians again.
+/// Degrees appear only at the edges.
 pub fn degrees(rad: f64) -> f64 {
     let d = rad.to_degrees();
-    let candidates = [
-        d,
-        d.next_up(),
-        d.next_down(),
-        d.next_up().next_up(),
-        d.next_down().next_down(),
-    ];
-    candidates
-        .into_iter()
-        .filter(|x| x.to_radians() == rad)
+    let (mut up, mut down) = (d, d);
+    let mut candidates = vec![d];
+    for _ in 0..2 {
+        up = up.next_up();
+        down = down.next_down();
+        candidates.extend([up, down]);
+    }
+    candidates.retain(|x| x.to_radians() == rad);
+    let Some(shortest) = candidates
+        .iter()
+        .copied()
         .min_by_key(|x| x.to_string().len())
-        .unwrap_or(d)
+    else {
+        return d;
+    };
+    let digits = |x: f64| {
+        format!("{:e}", x.abs())
+            .split('e')
+            .next()
+            .map_or(0, |m| m.chars().filter(char::is_ascii_digit).count())
+    };
+    if digits(shortest) <= 15 || !candidates.contains(&d) {
+        shortest
+    } else {
+        d
+    }
 }
 
 /// The sign of a creep-force component on the wheel (DESIGN.md §3): lateral +1 toward the
@@ -224,6 +240,16 @@ impl WheelPoint {
         })
     }
 
+    /// Contact angle δ (deg), the report form ([`degrees`]).
+    pub fn contact_angle_deg(&self) -> f64 {
+        degrees(self.contact_angle_rad)
+    }
+
+    /// Traction angle α (deg), the report form ([`degrees`]).
+    pub fn traction_angle_deg(&self) -> f64 {
+        degrees(self.traction_angle_rad)
+    }
+
     /// A wheel at contact angle `contact_angle_rad` with lateral saturated creep (α = 0,
     /// both signs +), the normal force from equilibrium and the contact placed from δ.
     pub fn lateral_saturated(contact_angle_rad: f64) -> WheelPoint {
@@ -367,6 +393,11 @@ impl OperatingPoint {
         }
     }
 
+    /// This point at friction coefficient `mu`.
+    pub fn with_mu(self, mu: f64) -> OperatingPoint {
+        OperatingPoint { mu, ..self }
+    }
+
     /// This point, validated.
     pub fn validated(self) -> Result<OperatingPoint, String> {
         self.validate()?;
@@ -441,4 +472,92 @@ pub fn equilibrium_normal_forces(
     let lateral =
         n_high * g[0][1] + n_low * g[1][1] + suspension.lateral_high_n + suspension.lateral_low_n;
     Ok((n_high, n_low, lateral))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degrees_give_back_the_decimal_input_and_the_same_radians() {
+        for i in 0..=9000 {
+            let deg = f64::from(i) / 100.0;
+            let rad = deg.to_radians();
+            assert_eq!(degrees(rad), deg, "{deg}");
+            assert_eq!(degrees(rad).to_radians(), rad);
+        }
+        // 30° is one of the angles whose plain round trip is off by one ulp.
+        assert_ne!(30.0_f64.to_radians().to_degrees(), 30.0);
+        // A full-precision angle (the curving's α) keeps its digits.
+        let alpha = 28.991673525489613_f64;
+        assert_eq!(degrees(alpha.to_radians()), alpha);
+        assert!(degrees(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn signs_are_plus_or_minus_one_only() {
+        assert_eq!(Sign::from_unit(1.0, "s"), Ok(Sign::Plus));
+        assert_eq!(Sign::from_unit(-1.0, "s"), Ok(Sign::Minus));
+        for bad in [0.0, 0.5, 2.0, f64::NAN] {
+            let e = Sign::from_unit(bad, "lateral creep sign").unwrap_err();
+            assert!(e.contains("lateral creep sign must be +1 or -1"), "{e}");
+        }
+        assert_eq!(Sign::of(-0.1), Sign::Minus);
+        assert_eq!(Sign::of(0.0).value(), 1.0);
+    }
+
+    #[test]
+    fn validation_names_the_wheel_and_the_value() {
+        let fig4 = OperatingPoint::paper_fig4();
+        fig4.validate().unwrap();
+        let mut op = fig4;
+        op.low.contact_angle_rad = 80.0_f64.to_radians();
+        let e = op.validate().unwrap_err();
+        assert!(e.contains("low") && e.contains("0–75°, got 80"), "{e}");
+        let mut op = fig4;
+        op.high.saturation = 1.5;
+        assert!(op.validate().unwrap_err().contains("saturation"));
+        let mut op = fig4;
+        op.high.normal_force = NormalForce::Given(90e3);
+        let e = op.validate().unwrap_err();
+        assert!(e.contains("both normal forces or neither"), "{e}");
+        op.low.normal_force = NormalForce::Given(-1.0);
+        assert!(op.validate().unwrap_err().contains("> 0 N"));
+        let mut op = fig4;
+        op.mu = f64::NAN;
+        assert!(op.validate().unwrap_err().contains("mu"));
+        let mut op = fig4;
+        op.high.wheel_position_m = Some(0.5);
+        assert!(op
+            .validate()
+            .unwrap_err()
+            .contains("wheel contact position"));
+    }
+
+    #[test]
+    fn a_wheels_own_traction_angle_overrides_the_both_wheel_one() {
+        let mut op = OperatingPoint::paper_fig4();
+        op.set_traction_angles(Some(0.5), None, Some(0.2));
+        assert_eq!(
+            (op.high.traction_angle_rad, op.low.traction_angle_rad),
+            (0.5, 0.2)
+        );
+        op.set_traction_angles(None, Some(0.1), None);
+        assert_eq!(
+            (op.high.traction_angle_rad, op.low.traction_angle_rad),
+            (0.1, 0.2)
+        );
+    }
+
+    #[test]
+    fn the_report_form_keeps_the_design_keys_in_degrees() {
+        let op = OperatingPoint::paper_fig4();
+        let json = serde_json::to_value(op).unwrap();
+        assert_eq!(json["high"]["contact_angle_deg"], 37.02);
+        assert_eq!(json["low"]["lateral_creep_sign"], 1.0);
+        assert!(json["low"]["normal_force_n"].is_null());
+        assert!(json.get("mu").is_none());
+        let back: OperatingPoint = serde_json::from_value(json).unwrap();
+        assert_eq!(back.high, op.high);
+    }
 }

@@ -54,13 +54,19 @@ fn expected(curve: &Curve, k: usize) -> Vec<(String, f64)> {
         ("Low", p.low, &w.contacts.low),
     ] {
         out.extend([
-            (format!("normalForce{side}"), input.normal_force_n.unwrap()),
-            (format!("contactAngle{side}"), input.contact_angle_deg),
-            (format!("tractionAngle{side}"), input.traction_angle_deg),
-            (format!("lateralCreepSign{side}"), input.lateral_creep_sign),
+            (
+                format!("normalForce{side}"),
+                input.normal_force.given().unwrap(),
+            ),
+            (format!("contactAngle{side}"), input.contact_angle_deg()),
+            (format!("tractionAngle{side}"), input.traction_angle_deg()),
+            (
+                format!("lateralCreepSign{side}"),
+                input.lateral_creep.value(),
+            ),
             (
                 format!("longitudinalCreepSign{side}"),
-                input.longitudinal_creep_sign,
+                input.longitudinal_creep.value(),
             ),
             (format!("saturation{side}"), input.saturation),
             (
@@ -70,8 +76,8 @@ fn expected(curve: &Curve, k: usize) -> Vec<(String, f64)> {
             (format!("yOverQ{side}"), c.y_over_q),
         ]);
         // The report's own numbers, to the mapping (no second formula).
-        assert_eq!(input.contact_angle_deg, c.contact_angle_deg);
-        assert_eq!(input.normal_force_n, Some(c.normal_force_n));
+        assert_eq!(input.contact_angle_deg(), c.contact_angle_deg);
+        assert_eq!(input.normal_force.given(), Some(c.normal_force_n));
     }
     out.push((
         "lateralDisplacement".into(),
@@ -106,10 +112,18 @@ fn outputs_equal_corrugation_curve_and_the_run_mapping() {
     }
     assert_eq!(inst.integer("contactPositionsGiven"), 1);
     // `corrugation run`'s operating point, input by input.
-    let (op, _) = curve_operating_point(&Vehicle::default(), &curve).unwrap();
-    assert_eq!(inst.real("contactAngleHigh"), op.high.contact_angle_deg);
-    assert_eq!(inst.real("normalForceLow"), op.low.normal_force_n.unwrap());
-    assert_eq!(inst.real("tractionAngleHigh"), op.high.traction_angle_deg);
+    let (op, _) = curve_operating_point(
+        &Vehicle::default(),
+        &curve,
+        corrugation::stability::StabilityConfig::default().mu,
+    )
+    .unwrap();
+    assert_eq!(inst.real("contactAngleHigh"), op.high.contact_angle_deg());
+    assert_eq!(
+        inst.real("normalForceLow"),
+        op.low.normal_force.given().unwrap()
+    );
+    assert_eq!(inst.real("tractionAngleHigh"), op.high.traction_angle_deg());
     assert_eq!(inst.real("saturationLow"), op.low.saturation);
     assert_eq!(
         inst.real("wheelPositionHigh"),
@@ -235,14 +249,19 @@ fn a_vehicle_file_and_mu_are_parameters() {
     assert_eq!(inst.exit(), OK, "{:?}", inst.log());
     let mut vehicle = Vehicle::from_toml_file(&file).unwrap();
     vehicle.contact.mu = 0.3;
-    let (op, _) = curve_operating_point(&vehicle, &Curve::paper()).unwrap();
+    let (op, _) = curve_operating_point(
+        &vehicle,
+        &Curve::paper(),
+        corrugation::stability::StabilityConfig::default().mu,
+    )
+    .unwrap();
     assert_eq!(
         inst.real("normalForceHigh"),
-        op.high.normal_force_n.unwrap()
+        op.high.normal_force.given().unwrap()
     );
     assert_eq!(inst.real("mu"), 0.3);
     assert_ne!(
-        op.high.normal_force_n.unwrap(),
+        op.high.normal_force.given().unwrap(),
         expected(&Curve::paper(), 1)[0].1
     );
 }
