@@ -14,9 +14,7 @@ use std::sync::OnceLock;
 
 use corrugation::stability::coupling::contact_window;
 use corrugation::stability::operating_point::degrees;
-use corrugation::stability::parameters::{
-    CONTACT_ANGLE_MAX_DEG, SATURATION_RANGE, TRACTION_ANGLE_MAX_DEG, WHEEL_POSITION_MAX_M,
-};
+use corrugation::stability::parameters::{self, Parameter, Range};
 use corrugation::stability::{
     ModeReport, NormalForce, OperatingPoint, StabilityConfig, StabilityReport, WheelPoint,
 };
@@ -361,14 +359,29 @@ fn coupling_window(r: &StabilityReport, j: usize) -> (f64, f64) {
     contact_window(&r.contacts[j], r.config.mu)
 }
 
+/// The FMU bounds of a table row, in the FMU's unit (`wheelPosition*` in m, the row in mm).
+fn bounds(row: &Parameter) -> Bounds {
+    let scale = match (row.unit, row.fmu_unit) {
+        ("mm", Some("m")) => 1e-3,
+        _ => 1.0,
+    };
+    match row.range {
+        Range::Closed(a, b) => Bounds::Closed(a * scale, b * scale),
+        Range::LeftOpen(a, b) => Bounds::LeftOpen(a * scale, b * scale),
+        Range::NonNegative => Bounds::NonNegative,
+        Range::Positive => Bounds::Positive,
+        Range::Sign => Bounds::Sign,
+    }
+}
+
 #[rustfmt::skip]
 fn build_table() -> Vec<Variable> {
     use Bounds::*;
     let mut t = TableBuilder { rows: Vec::new(), config: default_config(), op: default_operating_point() };
     // Parameters. `mu` is tunable (the friction state is cheap to change); the others shape
     // the finite-element model and are fixed after initialisation.
-    t.push("mu", BaseType::Real, Causality::Parameter, Variability::Tunable, None, NonNegative,
-           Binding::ConfigReal(|c| &mut c.mu), "Friction coefficient μ (tunable: takes effect at the next fmi2DoStep)");
+    t.push(parameters::fmu_name(&parameters::MU), BaseType::Real, Causality::Parameter, Variability::Tunable, None, bounds(&parameters::MU),
+           Binding::ConfigReal(|c| &mut c.mu), parameters::MU.fmu_help);
     t.push("fidelity", BaseType::Integer, Causality::Parameter, Variability::Fixed, None, Closed(0.0, 1.0),
            Binding::Fidelity, "Model fidelity: 0 beam rails (Timoshenko), 1 solid rails (C3D8I hexahedra)");
     t.parameter("KRV", Some("N/m"), Positive, |c| &mut c.track.krv_n_per_m, "Fastener vertical stiffness per rail seat");
@@ -392,28 +405,35 @@ fn build_table() -> Vec<Variable> {
     t.push("railProfile", BaseType::String, Causality::Parameter, Variability::Fixed, None, Finite,
            Binding::ConfigString(|c| &mut c.rail_profile), "Rail profile of the contacts: CHN60 (built in) or a .prr/.csv file");
     // Inputs: the operating point of the leading wheelset.
+    // Inputs: the operating point of the leading wheelset, named, bounded and described by
+    // the parameter table (stability/parameters.rs); the order fixes the value references.
     let (h, l) = (Side::High, Side::Low);
-    let angle = Closed(0.0, CONTACT_ANGLE_MAX_DEG);
-    let traction = Closed(0.0, TRACTION_ANGLE_MAX_DEG);
-    let saturation = Closed(*SATURATION_RANGE.start(), *SATURATION_RANGE.end());
-    let position = Closed(-WHEEL_POSITION_MAX_M, WHEEL_POSITION_MAX_M);
-    t.input("speed", Some("m/s"), NonNegative, Input::Speed, "Vehicle speed (enters only the corrugation wavelengths v/f)");
-    t.input("normalForceHigh", Some("N"), Positive, Input::NormalForce(h), "Normal force on the high (outer) wheel (start value: wheelset equilibrium at the Fig. 4 point)");
-    t.input("normalForceLow", Some("N"), Positive, Input::NormalForce(l), "Normal force on the low (inner) wheel (start value: wheelset equilibrium at the Fig. 4 point)");
-    t.input("contactAngleHigh", Some("deg"), angle, Input::ContactAngle(h), "Contact angle δ of the high wheel (toward its flange side)");
-    t.input("contactAngleLow", Some("deg"), angle, Input::ContactAngle(l), "Contact angle δ of the low wheel (toward its flange side)");
-    t.input("tractionAngleHigh", Some("deg"), traction, Input::TractionAngle(h), "Traction angle α of the high wheel's saturated creep force (0 lateral, 90 longitudinal)");
-    t.input("tractionAngleLow", Some("deg"), traction, Input::TractionAngle(l), "Traction angle α of the low wheel's saturated creep force (0 lateral, 90 longitudinal)");
-    t.input("lateralCreepSignHigh", None, Sign, Input::LateralCreepSign(h), "Lateral creep sign of the high wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
-    t.input("lateralCreepSignLow", None, Sign, Input::LateralCreepSign(l), "Lateral creep sign of the low wheel: +1 the creep force on the wheel points toward the high rail, -1 the reverse");
-    t.input("saturationHigh", None, saturation, Input::Saturation(h), "Creep saturation |F|/(μN) of the high wheel (1 = saturated)");
-    t.input("saturationLow", None, saturation, Input::Saturation(l), "Creep saturation |F|/(μN) of the low wheel (1 = saturated)");
-    t.input("longitudinalCreepSignHigh", None, Sign, Input::LongitudinalCreepSign(h), "Longitudinal creep sign of the high wheel (+1 along the direction of travel); matters only for α > 0");
-    t.input("longitudinalCreepSignLow", None, Sign, Input::LongitudinalCreepSign(l), "Longitudinal creep sign of the low wheel (+1 along the direction of travel); matters only for α > 0");
+    use parameters as p;
+    for (row, input) in [
+        (p::SPEED, Input::Speed),
+        (p::NORMAL_FORCE_HIGH, Input::NormalForce(h)),
+        (p::NORMAL_FORCE_LOW, Input::NormalForce(l)),
+        (p::CONTACT_ANGLE_HIGH, Input::ContactAngle(h)),
+        (p::CONTACT_ANGLE_LOW, Input::ContactAngle(l)),
+        (p::TRACTION_ANGLE_HIGH, Input::TractionAngle(h)),
+        (p::TRACTION_ANGLE_LOW, Input::TractionAngle(l)),
+        (p::LATERAL_CREEP_SIGN_HIGH, Input::LateralCreepSign(h)),
+        (p::LATERAL_CREEP_SIGN_LOW, Input::LateralCreepSign(l)),
+        (p::SATURATION_HIGH, Input::Saturation(h)),
+        (p::SATURATION_LOW, Input::Saturation(l)),
+        (p::LONGITUDINAL_CREEP_SIGN_HIGH, Input::LongitudinalCreepSign(h)),
+        (p::LONGITUDINAL_CREEP_SIGN_LOW, Input::LongitudinalCreepSign(l)),
+    ] {
+        t.input(p::fmu_name(&row), row.fmu_unit, bounds(&row), input, row.fmu_help);
+    }
     t.push("contactPositionsGiven", BaseType::Integer, Causality::Input, Variability::Discrete, None, Closed(0.0, 1.0),
            Binding::PositionsGiven, "1: the wheel contacts sit at wheelPositionHigh/wheelPositionLow (the curving's contact points); 0: where one lateral displacement of the wheelset gives both contact angles");
-    t.input("wheelPositionHigh", Some("m"), position, Input::WheelPosition(h), "The high wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)");
-    t.input("wheelPositionLow", Some("m"), position, Input::WheelPosition(l), "The low wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)");
+    for (row, input) in [
+        (p::WHEEL_POSITION_HIGH, Input::WheelPosition(h)),
+        (p::WHEEL_POSITION_LOW, Input::WheelPosition(l)),
+    ] {
+        t.input(p::fmu_name(&row), row.fmu_unit, bounds(&row), input, row.fmu_help);
+    }
     // Outputs.
     t.push("nUnstable", BaseType::Integer, Causality::Output, Variability::Discrete, None, Finite,
            Binding::OutputInteger(|r| r.n_unstable as i32), "Number of unstable modes (ξ < −1e−6) in [fMin, fMax]");
@@ -461,6 +481,27 @@ mod tests {
                 v.name
             );
         }
+    }
+
+    #[test]
+    fn inputs_and_mu_are_the_parameter_tables() {
+        let mut n = 0;
+        for row in parameters::PARAMETERS {
+            let Some(name) = row.fmu else { continue };
+            n += 1;
+            let v = variable_by_name(name).unwrap_or_else(|| panic!("no FMU variable {name}"));
+            assert_eq!(v.unit, row.fmu_unit, "{name}");
+            assert_eq!(v.bounds, bounds(row), "{name}");
+            assert_eq!(v.description, row.fmu_help, "{name}");
+        }
+        assert_eq!(
+            n,
+            parameters::PARAMETERS.len() - 1,
+            "all but the both-wheel traction angle"
+        );
+        // The single saturation bound: (0, 1].
+        let s = variable_by_name("saturationHigh").unwrap();
+        assert!(s.bounds.check(0.0).is_err() && s.bounds.check(1.0).is_ok());
     }
 
     #[test]

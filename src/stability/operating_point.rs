@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::SuspensionForces;
 use super::parameters::{
-    CONTACT_ANGLE_MAX_DEG, SATURATION_RANGE, TRACTION_ANGLE_MAX_DEG, WHEEL_POSITION_MAX_M,
+    CONTACT_ANGLE_MAX_DEG, SATURATION, TRACTION_ANGLE_MAX_DEG, WHEEL_POSITION_MAX_M,
 };
 use crate::wheelset::Side;
 
@@ -287,11 +287,10 @@ impl WheelPoint {
                 ),
             ),
             (
-                self.saturation.is_finite() && SATURATION_RANGE.contains(&self.saturation),
+                SATURATION.contains(self.saturation),
                 format!(
-                    "saturation must lie in {}–{}, got {}",
-                    SATURATION_RANGE.start(),
-                    SATURATION_RANGE.end(),
+                    "saturation {}, got {}",
+                    SATURATION.describe(),
                     self.saturation
                 ),
             ),

@@ -3,6 +3,8 @@
 //! relative tolerance of 1e−9 of the step), e.g. `radius-m=200:800:50`,
 //! `traction-angle-deg=0,15,30`, `KRV=5e7:1.2e8:1e7`, `mu=0.2:0.4:0.1,0.6`.
 
+use crate::stability::parameters::{self, Parameter};
+
 /// Largest number of values one parameter may take.
 pub const MAX_VALUES: usize = 100_000;
 
@@ -119,6 +121,12 @@ const fn info(
     }
 }
 
+/// A parameter of the operating-point table (stability/parameters.rs): its name, column and
+/// help from the row.
+const fn from_row(param: Param, row: &Parameter, role: Role) -> ParamInfo {
+    info(param, row.name, row.column, role, row.help)
+}
+
 /// Every parameter, in the order in which they are applied (a both-wheel traction angle before
 /// the per-wheel ones, which override it).
 pub const PARAMETERS: &[ParamInfo] = &[
@@ -143,111 +151,73 @@ pub const PARAMETERS: &[ParamInfo] = &[
         Role::Curve,
         "friction coefficient of the curving solver",
     ),
-    info(
-        Param::SpeedKmh,
-        "speed-kmh",
-        "speed_kmh",
-        Role::Speed,
-        "vehicle speed (km/h): the curve's with --from-curve; the wavelength v/f always",
-    ),
-    info(
+    from_row(Param::SpeedKmh, &parameters::SPEED, Role::Speed),
+    from_row(
         Param::ContactAngleHighDeg,
-        "contact-angle-high-deg",
-        "contact_angle_high_deg",
+        &parameters::CONTACT_ANGLE_HIGH,
         Role::Contact,
-        "contact angle of the high wheel (deg, 0–75)",
     ),
-    info(
+    from_row(
         Param::ContactAngleLowDeg,
-        "contact-angle-low-deg",
-        "contact_angle_low_deg",
+        &parameters::CONTACT_ANGLE_LOW,
         Role::Contact,
-        "contact angle of the low wheel (deg, 0–75)",
     ),
-    info(
+    from_row(
         Param::TractionAngleDeg,
-        "traction-angle-deg",
-        "traction_angle_deg",
+        &parameters::TRACTION_ANGLE,
         Role::Friction,
-        "traction angle of both wheels (deg, 0 lateral … 90 longitudinal)",
     ),
-    info(
+    from_row(
         Param::TractionAngleHighDeg,
-        "traction-angle-high-deg",
-        "traction_angle_high_deg",
+        &parameters::TRACTION_ANGLE_HIGH,
         Role::Friction,
-        "traction angle of the high wheel (deg)",
     ),
-    info(
+    from_row(
         Param::TractionAngleLowDeg,
-        "traction-angle-low-deg",
-        "traction_angle_low_deg",
+        &parameters::TRACTION_ANGLE_LOW,
         Role::Friction,
-        "traction angle of the low wheel (deg)",
     ),
-    info(
+    from_row(
         Param::LateralCreepSignHigh,
-        "lateral-creep-sign-high",
-        "lateral_creep_sign_high",
+        &parameters::LATERAL_CREEP_SIGN_HIGH,
         Role::Friction,
-        "lateral creep sign on the high wheel (+1 toward the high rail, or -1)",
     ),
-    info(
+    from_row(
         Param::LateralCreepSignLow,
-        "lateral-creep-sign-low",
-        "lateral_creep_sign_low",
+        &parameters::LATERAL_CREEP_SIGN_LOW,
         Role::Friction,
-        "lateral creep sign on the low wheel (+1 or -1)",
     ),
-    info(
+    from_row(
         Param::LongitudinalCreepSignHigh,
-        "longitudinal-creep-sign-high",
-        "longitudinal_creep_sign_high",
+        &parameters::LONGITUDINAL_CREEP_SIGN_HIGH,
         Role::Friction,
-        "longitudinal creep sign on the high wheel (+1 forward, or -1)",
     ),
-    info(
+    from_row(
         Param::LongitudinalCreepSignLow,
-        "longitudinal-creep-sign-low",
-        "longitudinal_creep_sign_low",
+        &parameters::LONGITUDINAL_CREEP_SIGN_LOW,
         Role::Friction,
-        "longitudinal creep sign on the low wheel (+1 or -1)",
     ),
-    info(
+    from_row(
         Param::SaturationHigh,
-        "saturation-high",
-        "saturation_high",
+        &parameters::SATURATION_HIGH,
         Role::Friction,
-        "saturation of the high wheel's creep force (0–1)",
     ),
-    info(
+    from_row(
         Param::SaturationLow,
-        "saturation-low",
-        "saturation_low",
+        &parameters::SATURATION_LOW,
         Role::Friction,
-        "saturation of the low wheel's creep force (0–1)",
     ),
-    info(
+    from_row(
         Param::NormalForceHighN,
-        "normal-force-high-n",
-        "normal_force_high_n",
+        &parameters::NORMAL_FORCE_HIGH,
         Role::Contact,
-        "normal force on the high wheel (N)",
     ),
-    info(
+    from_row(
         Param::NormalForceLowN,
-        "normal-force-low-n",
-        "normal_force_low_n",
+        &parameters::NORMAL_FORCE_LOW,
         Role::Contact,
-        "normal force on the low wheel (N)",
     ),
-    info(
-        Param::Mu,
-        "mu",
-        "mu",
-        Role::Friction,
-        "friction coefficient of the stability model",
-    ),
+    from_row(Param::Mu, &parameters::MU, Role::Friction),
     info(
         Param::Krv,
         "KRV",
@@ -369,38 +339,21 @@ impl Param {
     pub fn check(self, value: f64) -> Result<(), String> {
         let name = self.name();
         let fail = |what: &str| Err(format!("{name}={value}: {what}"));
+        // The operating-point parameters: the table's range.
+        if let Some(row) = parameters::by_name(name) {
+            return if row.range.contains(value) {
+                Ok(())
+            } else {
+                fail(&row.range.describe())
+            };
+        }
         match self {
-            Param::ContactAngleHighDeg | Param::ContactAngleLowDeg => {
-                if !(0.0..=75.0).contains(&value) {
-                    return fail("a contact angle must lie in 0–75°");
-                }
-            }
-            Param::TractionAngleDeg | Param::TractionAngleHighDeg | Param::TractionAngleLowDeg => {
-                if !(0.0..=90.0).contains(&value) {
-                    return fail("a traction angle must lie in 0–90°");
-                }
-            }
-            Param::LateralCreepSignHigh
-            | Param::LateralCreepSignLow
-            | Param::LongitudinalCreepSignHigh
-            | Param::LongitudinalCreepSignLow => {
-                if value != 1.0 && value != -1.0 {
-                    return fail("a creep sign must be +1 or -1");
-                }
-            }
-            Param::SaturationHigh | Param::SaturationLow => {
-                if !(0.0..=1.0).contains(&value) {
-                    return fail("a saturation must lie in 0–1");
-                }
-            }
-            Param::Mu | Param::CurveMu | Param::SpeedKmh | Param::FMinHz => {
+            Param::CurveMu | Param::FMinHz => {
                 if value < 0.0 {
                     return fail("must be ≥ 0");
                 }
             }
             Param::RadiusM
-            | Param::NormalForceHighN
-            | Param::NormalForceLowN
             | Param::Krv
             | Param::Krl
             | Param::Ksv
@@ -423,6 +376,8 @@ impl Param {
                     return fail("|cant| must not exceed 200 mm");
                 }
             }
+            // In the table (above).
+            _ => {}
         }
         Ok(())
     }
