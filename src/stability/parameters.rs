@@ -62,6 +62,17 @@ impl Range {
         }
     }
 
+    /// "[0, 75]", "≥ 0" and the like, for tables.
+    pub fn notation(self) -> String {
+        match self {
+            Range::Closed(a, b) => format!("[{a}, {b}]"),
+            Range::LeftOpen(a, b) => format!("({a}, {b}]"),
+            Range::NonNegative => "≥ 0".into(),
+            Range::Positive => "> 0".into(),
+            Range::Sign => "+1 or −1".into(),
+        }
+    }
+
     /// "must lie in [0, 75]" and the like.
     pub fn describe(self) -> String {
         match self {
@@ -249,7 +260,7 @@ pub const SATURATION_HIGH: Parameter = row(
     SATURATION,
     Some(1.0),
     (
-        "saturation of the high wheel's creep force (0–1)",
+        "saturation of the high wheel's creep force (0 < s ≤ 1)",
         "Creep saturation |F|/(μN) of the high wheel (1 = saturated)",
     ),
     Cost::FrictionState,
@@ -264,7 +275,7 @@ pub const SATURATION_LOW: Parameter = row(
     SATURATION,
     Some(1.0),
     (
-        "saturation of the low wheel's creep force (0–1)",
+        "saturation of the low wheel's creep force (0 < s ≤ 1)",
         "Creep saturation |F|/(μN) of the low wheel (1 = saturated)",
     ),
     Cost::FrictionState,
@@ -360,10 +371,7 @@ pub fn markdown_table() -> String {
             p.fmu.map_or("—".to_string(), |f| format!("`{f}`")),
             p.symbol,
             unit,
-            p.range
-                .describe()
-                .trim_start_matches("must ")
-                .replace('|', "\\|"),
+            p.range.notation(),
             p.default.map_or("—".to_string(), |d| d.to_string()),
             p.cost.describe(),
             p.help,
