@@ -73,10 +73,10 @@ impl Range {
         }
     }
 
-    /// "must lie in [0, 75]" and the like.
+    /// "must lie in 0–75" and the like.
     pub fn describe(self) -> String {
         match self {
-            Range::Closed(a, b) => format!("must lie in [{a}, {b}]"),
+            Range::Closed(a, b) => format!("must lie in {a}–{b}"),
             Range::LeftOpen(a, b) => format!("must lie in ({a}, {b}]"),
             Range::NonNegative => "must be ≥ 0".into(),
             Range::Positive => "must be > 0".into(),
