@@ -126,6 +126,7 @@ pub const SATURATION: Range = Range::LeftOpen(0.0, 1.0);
 /// Largest |wheel contact position| (m) from the tread datum.
 pub const WHEEL_POSITION_MAX_M: f64 = 0.08;
 
+#[allow(clippy::too_many_arguments)]
 const fn row(
     name: &'static str,
     column: &'static str,

@@ -348,11 +348,7 @@ impl Param {
             };
         }
         match self {
-            Param::CurveMu | Param::FMinHz => {
-                if value < 0.0 {
-                    return fail("must be ≥ 0");
-                }
-            }
+            Param::CurveMu | Param::FMinHz if value < 0.0 => fail("must be ≥ 0"),
             Param::RadiusM
             | Param::Krv
             | Param::Krl
@@ -361,25 +357,18 @@ impl Param {
             | Param::SleeperSpacingM
             | Param::TrackLengthM
             | Param::FMaxHz
-            | Param::FExtractHz => {
-                if value <= 0.0 {
-                    return fail("must be > 0");
-                }
+            | Param::FExtractHz
+                if value <= 0.0 =>
+            {
+                fail("must be > 0")
             }
-            Param::Crv | Param::Crl | Param::Csv | Param::Csl => {
-                if value < 0.0 {
-                    return fail("a damping must be ≥ 0");
-                }
+            Param::Crv | Param::Crl | Param::Csv | Param::Csl if value < 0.0 => {
+                fail("a damping must be ≥ 0")
             }
-            Param::CantMm => {
-                if value.abs() > 200.0 {
-                    return fail("|cant| must not exceed 200 mm");
-                }
-            }
-            // In the table (above).
-            _ => {}
+            Param::CantMm if value.abs() > 200.0 => fail("|cant| must not exceed 200 mm"),
+            // The table's parameters (above) and values in range.
+            _ => Ok(()),
         }
-        Ok(())
     }
 }
 
