@@ -41,13 +41,10 @@ const CRATE_SOURCES: &[&str] = &[
     "fmu/curving/src",
 ];
 
-/// Circles that other branches of issue 19 break at the same time as this one (helper OP rewrites
-/// cli/run.rs and cli/stability.rs, helper ROBUST the solver configuration); each entry is the
-/// set of files of one strongly connected component. The lead empties this list when merging;
-/// the test fails once an entry no longer matches a component, so a stale entry is noticed.
-const KNOWN_CIRCLES: &[&[&str]] = &[
-    &["src/cli/run.rs", "src/cli/stability.rs"],
-];
+/// Circles tolerated for now, each the set of files of one strongly connected component; the
+/// test fails once an entry no longer matches a component, so a stale entry is noticed. Empty:
+/// no file imports itself through others.
+const KNOWN_CIRCLES: &[&[&str]] = &[];
 
 #[derive(Debug, Clone, PartialEq)]
 enum Tok {

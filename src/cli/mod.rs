@@ -63,6 +63,18 @@ pub fn finite(flag: &str, value: f64) -> Result<f64, CliError> {
     }
 }
 
+/// A file to be written after the analysis must have an existing directory: checked first.
+pub fn check_parent(flag: &str, path: &Path) -> CliResult {
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => Err(CliError(format!(
+            "{flag} {}: no such directory {}",
+            path.display(),
+            dir.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Writes `text` to `path`, naming the file on failure.
 pub fn write_file(path: &Path, text: &str) -> CliResult {
     std::fs::write(path, text)

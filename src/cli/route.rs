@@ -184,7 +184,7 @@ pub fn run(args: &RouteArgs) -> CliResult {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     if let Some(path) = &args.html {
-        super::run::check_parent("--html", path)?;
+        super::check_parent("--html", path)?;
     }
     let summary = run_to_csv(&route, &args.out, jobs, true).map_err(CliError)?;
     let curves = curves_of(&summary);

@@ -15,7 +15,7 @@ use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use super::fmu::{default_fmu_path, exe_context, locate_cdylib, FMU_FILE_NAME};
 pub use super::run_output::{curving_csv, damping_svg, modes_csv};
 use super::stability::{load_config, progress_on_stderr};
-use super::{finite, to_json, write_file, CliError, CliResult};
+use super::{check_parent, finite, to_json, write_file, CliError, CliResult};
 use crate::fmi::package::package;
 use crate::report::run_page;
 use crate::run::{
@@ -431,18 +431,6 @@ pub fn run(args: &RunArgs) -> CliResult {
         }
     }
     Ok(())
-}
-
-/// A file to be written after the analysis must have an existing directory: checked first.
-pub fn check_parent(flag: &str, path: &Path) -> CliResult {
-    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        Some(dir) if !dir.is_dir() => Err(CliError(format!(
-            "{flag} {}: no such directory {}",
-            path.display(),
-            dir.display()
-        ))),
-        _ => Ok(()),
-    }
 }
 
 fn sign(s: f64) -> &'static str {

@@ -182,7 +182,7 @@ pub fn progress_on_stderr(started: std::time::Instant) -> impl FnMut(crate::eige
 /// Runs the command.
 pub fn run(args: &StabilityArgs) -> CliResult {
     if let Some(path) = &args.html {
-        super::run::check_parent("--html", path)?;
+        super::check_parent("--html", path)?;
     }
     let mut config = load_config(
         args.config.as_deref(),
