@@ -26,6 +26,7 @@ use crate::stability::contact::WheelContact;
 use crate::stability::coupling::{self, CouplingReport};
 use crate::stability::curving_point::ContactPositionCheck;
 use crate::stability::operating_point::degrees;
+use crate::stability::parameters::{self, fmu_name};
 use crate::stability::{
     Fidelity, ModeReport, NormalForce, OperatingPoint, PreparedAnalysis, StabilityConfig,
     StabilityReport,
@@ -234,25 +235,49 @@ pub fn analyse_with_fmu(
             .ok_or_else(|| format!("the FMU needs the {side} wheel's normal force"))
     };
     let inputs = [
-        ("speed", op.speed_mps),
-        ("normalForceHigh", normal(op.high.normal_force, "high")?),
-        ("normalForceLow", normal(op.low.normal_force, "low")?),
-        ("contactAngleHigh", degrees(op.high.contact_angle_rad)),
-        ("contactAngleLow", degrees(op.low.contact_angle_rad)),
-        ("tractionAngleHigh", degrees(op.high.traction_angle_rad)),
-        ("tractionAngleLow", degrees(op.low.traction_angle_rad)),
-        ("lateralCreepSignHigh", op.high.lateral_creep.value()),
-        ("lateralCreepSignLow", op.low.lateral_creep.value()),
+        (fmu_name(&parameters::SPEED), op.speed_mps),
         (
-            "longitudinalCreepSignHigh",
+            fmu_name(&parameters::NORMAL_FORCE_HIGH),
+            normal(op.high.normal_force, "high")?,
+        ),
+        (
+            fmu_name(&parameters::NORMAL_FORCE_LOW),
+            normal(op.low.normal_force, "low")?,
+        ),
+        (
+            fmu_name(&parameters::CONTACT_ANGLE_HIGH),
+            degrees(op.high.contact_angle_rad),
+        ),
+        (
+            fmu_name(&parameters::CONTACT_ANGLE_LOW),
+            degrees(op.low.contact_angle_rad),
+        ),
+        (
+            fmu_name(&parameters::TRACTION_ANGLE_HIGH),
+            degrees(op.high.traction_angle_rad),
+        ),
+        (
+            fmu_name(&parameters::TRACTION_ANGLE_LOW),
+            degrees(op.low.traction_angle_rad),
+        ),
+        (
+            fmu_name(&parameters::LATERAL_CREEP_SIGN_HIGH),
+            op.high.lateral_creep.value(),
+        ),
+        (
+            fmu_name(&parameters::LATERAL_CREEP_SIGN_LOW),
+            op.low.lateral_creep.value(),
+        ),
+        (
+            fmu_name(&parameters::LONGITUDINAL_CREEP_SIGN_HIGH),
             op.high.longitudinal_creep.value(),
         ),
         (
-            "longitudinalCreepSignLow",
+            fmu_name(&parameters::LONGITUDINAL_CREEP_SIGN_LOW),
             op.low.longitudinal_creep.value(),
         ),
-        ("saturationHigh", op.high.saturation),
-        ("saturationLow", op.low.saturation),
+        (fmu_name(&parameters::SATURATION_HIGH), op.high.saturation),
+        (fmu_name(&parameters::SATURATION_LOW), op.low.saturation),
     ];
     let positions = match (op.high.wheel_position_m, op.low.wheel_position_m) {
         (Some(high), Some(low)) => Some([high, low]),
@@ -282,8 +307,8 @@ pub fn analyse_with_fmu(
         }
         if let Some([high, low]) = positions {
             instance.set_integer("contactPositionsGiven", 1)?;
-            instance.set_real("wheelPositionHigh", high)?;
-            instance.set_real("wheelPositionLow", low)?;
+            instance.set_real(fmu_name(&parameters::WHEEL_POSITION_HIGH), high)?;
+            instance.set_real(fmu_name(&parameters::WHEEL_POSITION_LOW), low)?;
         }
         if let Some(wheel) = request.wheel {
             instance.set_string("wheel", wheel)?;
