@@ -171,7 +171,7 @@ fn main() {
             reversed.wheelset.wheel.dish_m() * 1e3,
         );
     }
-    let _ = writeln!(doc, "\n+1 on a wheel: the creep force on the wheel points toward the high rail (DESIGN.md §3); the curving solver gives +1 on both wheels of the leading wheelset. Rows without a dish use the default wheel's dish of {:+.0} mm (hub toward the {} side); the last rows reverse it. \"not analysed\": with those signs the wheelset's vertical and roll equilibrium has no positive pair of normal forces.\n", config.wheelset.wheel.dish_m() * 1e3, if config.wheelset.wheel.dish_m() < 0.0 { "flange" } else { "field" });
+    let _ = writeln!(doc, "\n+1 on a wheel: the creep force on the wheel points toward the high rail (docs/contracts.md §3); the curving solver gives +1 on both wheels of the leading wheelset. Rows without a dish use the default wheel's dish of {:+.0} mm (hub toward the {} side); the last rows reverse it. \"not analysed\": with those signs the wheelset's vertical and roll equilibrium has no positive pair of normal forces.\n", config.wheelset.wheel.dish_m() * 1e3, if config.wheelset.wheel.dish_m() < 0.0 { "flange" } else { "field" });
     save(&doc);
 
     // The paper's curve end to end: curving → the leading wheelset's contacts (at the

@@ -1,5 +1,5 @@
 //! `corrugation stability`: bad input exits 2 with one line before any solve; a small
-//! configuration runs end to end with the JSON contract keys (DESIGN.md §7).
+//! configuration runs end to end with the JSON contract keys (docs/contracts.md §7).
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
@@ -73,7 +73,7 @@ fn small_model_json_has_the_contract_keys() {
             .sum();
         assert!((sum - 1.0).abs() < 1e-9, "shares sum to {sum}");
     }
-    // The coupling diagnostic (DESIGN.md §7): the windows of the Fig. 4 point, lateral
+    // The coupling diagnostic (docs/contracts.md §7): the windows of the Fig. 4 point, lateral
     // creep +1 on both wheels, μ 0.4, α 0: low (tan δ, tan(δ + β)), high (tan(δ − β), tan δ).
     let beta = 0.4_f64.atan();
     for (side, delta_deg, lo, hi) in [

@@ -1,4 +1,4 @@
-//! The `geometry` and `curve` commands: JSON contract keys (DESIGN.md §7) and bad input giving
+//! The `geometry` and `curve` commands: JSON contract keys (docs/contracts.md §7) and bad input giving
 //! exit status 2 with one line.
 
 use std::process::Command;

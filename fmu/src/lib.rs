@@ -1,4 +1,4 @@
-//! FMI 2.0 co-simulation export of the corrugation stability solver (DESIGN.md §6): model
+//! FMI 2.0 co-simulation export of the corrugation stability solver (docs/contracts.md §6): model
 //! identifier `WheelsetTrackStability`, built as `libcorrugation_fmu.so` and packed by
 //! `corrugation fmu` into `target/fmu/WheelsetTrackStability.fmu`.
 //!

@@ -8,7 +8,7 @@
 //! crate (`corrugation_fmi2::table`); [`Binding`] is this FMU's. Value references are the row
 //! indices (0, 1, 2, …), unique over all base types, so the FMI `index` of a variable in
 //! `<ModelVariables>` is its value reference + 1. Names are a
-//! contract (DESIGN.md §6): extend the table, do not rename rows.
+//! contract (docs/contracts.md §6): extend the table, do not rename rows.
 
 use std::sync::OnceLock;
 

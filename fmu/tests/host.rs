@@ -419,7 +419,7 @@ fn packaged_fmu_outputs_equal_the_library() {
     let fmu = Fmu::open(packaged()).unwrap();
     let md = fmu.model_description();
     assert_eq!(md.co_simulation.model_identifier, "WheelsetTrackStability");
-    // The contract's names (DESIGN §6) with their causality and type.
+    // The contract's names (docs/contracts.md §6) with their causality and type.
     use Causality::{Input, Output, Parameter};
     let mut contract: Vec<(String, Causality, VariableType)> = vec![
         ("fidelity".into(), Parameter, VariableType::Integer),

@@ -12,7 +12,7 @@ use crate::fmi::package::{package, PackageReport, CDYLIB_FILE_NAME, CURVING_CDYL
 /// The long help of `corrugation fmu`.
 pub const LONG_ABOUT: &str = "\
 Build the FMI 2.0 co-simulation FMUs WheelsetTrackStability.fmu and VehicleCurving.fmu
-(DESIGN §6).
+(docs/contracts.md §6).
 
 Packs the corrugation-fmu shared library (libcorrugation_fmu.so) with the modelDescription.xml
 and documentation/index.html it generates into a .fmu archive:

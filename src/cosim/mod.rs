@@ -1,6 +1,6 @@
 //! Co-simulation of SSP 1.0 systems of FMI 2.0 co-simulation FMUs with our FMI host
 //! ([`crate::fmi`]): `corrugation cosim FILE.ssp` and `corrugation fmu`'s
-//! `CurveToStability.ssp` (DESIGN.md §6–7).
+//! `CurveToStability.ssp` (docs/contracts.md §6–7).
 //!
 //! - [`ssd`]: reading `SystemStructure.ssd` and `.ssv` parameter sets (SSP 1.0);
 //! - [`bind`]: an opened system: the .ssp extracted, every component FMU opened, connectors

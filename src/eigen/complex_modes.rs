@@ -12,7 +12,7 @@
 //! eigenvalues are those of the unscaled form)
 //!
 //! is solved densely. Each conjugate pair λ = σ ± iω_d gives one mode with frequency
-//! f = |Im λ|/2π and effective damping ratio ξ = −2 Re λ/|Im λ| (DESIGN.md §3; for a viscously
+//! f = |Im λ|/2π and effective damping ratio ξ = −2 Re λ/|Im λ| (docs/contracts.md §3; for a viscously
 //! damped oscillator of damping ratio ζ this is ξ = 2ζ/√(1 − ζ²)). The mode is unstable when
 //! ξ < 0. Real eigenvalues (overdamped motions, or a divergence when λ > 0) are kept apart.
 

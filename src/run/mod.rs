@@ -438,7 +438,7 @@ pub struct CurveInput {
     pub vehicle_file: Option<PathBuf>,
 }
 
-/// The report of `corrugation run` (JSON keys: DESIGN.md §7 for `modes`, `n_unstable`,
+/// The report of `corrugation run` (JSON keys: docs/contracts.md §7 for `modes`, `n_unstable`,
 /// `min_damping_ratio`, `frequency_at_min_hz` and the curving's `wheelsets`).
 #[derive(Debug, Clone, Serialize)]
 pub struct RunReport {

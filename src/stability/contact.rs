@@ -14,7 +14,7 @@
 //! * Normal n (unit, from rail into wheel, in the y–z plane): tilted by δ toward the wheel's
 //!   flange side, i.e. toward the track centre: n = (0, −f sin δ, cos δ) with f = +1 on the
 //!   high wheel (y > 0) and −1 on the low wheel.
-//! * Creep force on the wheel (DESIGN.md §3): F = s μ N t with the saturation s and
+//! * Creep force on the wheel (docs/contracts.md §3): F = s μ N t with the saturation s and
 //!   t = s_lat cos α t_lat + s_lon sin α e_x, t_lat the tangent in the y–z plane with a
 //!   positive y component (toward the high rail): t_lat = (0, cos δ, f sin δ).
 

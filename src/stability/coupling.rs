@@ -1,4 +1,4 @@
-//! The coupling diagnostic (DESIGN.md §4, docs/theory.md §15): for each contact and the
+//! The coupling diagnostic (docs/theory.md §15): for each contact and the
 //! least-damped mode, c = the mode's motion into the rail over its axial motion toward the
 //! track centre at the wheel's contact point, and the window of c in which the rank-one
 //! friction term can make that mode flutter.

@@ -2,7 +2,7 @@
 //! operating point of the stability model: the **leading** wheelset (wheelset 1, the one the
 //! paper analyses) and its two contacts.
 //!
-//! Per wheel (DESIGN.md §3):
+//! Per wheel (docs/contracts.md §3):
 //!
 //! * contact angle δ and normal force N: those of the wheel's principal contact point, the one
 //!   with the largest normal force. In two-point (flange) contact the second, smaller point is
@@ -32,7 +32,7 @@ use crate::wheelset::{Side, WheelGroup};
 /// One wheel of the operating point from its curving contact report (`side` names the wheel
 /// in errors): δ, N, the saturation and the contact position of the principal point; α and
 /// the signs as the vehicle crate computed them from the creep force
-/// (`corrugation_vehicle::creep::CreepForce::traction_angle`, DESIGN.md §3), not again here.
+/// (`corrugation_vehicle::creep::CreepForce::traction_angle`, docs/contracts.md §3), not again here.
 pub fn wheel_point(contact: &ContactReport, side: &str) -> Result<WheelPoint, String> {
     let n = contact.normal_force_n;
     if !(n.is_finite() && n > 0.0) {

@@ -3,7 +3,7 @@
 //! longitudinal direction), the saturation, the normal force ([`NormalForce`]) and where the
 //! contact sits on the wheel; the vehicle speed (m/s) and the friction coefficient μ of the
 //! stability model. Degrees appear only at the edges: the CLI flags, the FMU inputs and the
-//! report JSON (whose keys, `contact_angle_deg` …, stay those of DESIGN.md §7).
+//! report JSON (whose keys, `contact_angle_deg` …, stay those of docs/contracts.md §7).
 //!
 //! Every source (the curving solution, the CLI flags, a sweep point, the FMU inputs) builds the
 //! point through its own constructor, and every one of them ends in
@@ -57,7 +57,7 @@ pub fn degrees(rad: f64) -> f64 {
     }
 }
 
-/// The sign of a creep-force component on the wheel (DESIGN.md §3): lateral +1 toward the
+/// The sign of a creep-force component on the wheel (docs/contracts.md §3): lateral +1 toward the
 /// high rail, longitudinal +1 along the direction of travel. Written ±1.0 in reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Sign {
@@ -168,7 +168,7 @@ pub struct WheelPoint {
     pub wheel_position_m: Option<f64>,
 }
 
-/// The report form of a [`WheelPoint`] (DESIGN.md §7 keys, angles in degrees).
+/// The report form of a [`WheelPoint`] (docs/contracts.md §7 keys, angles in degrees).
 #[derive(Serialize, Deserialize)]
 struct WheelPointJson {
     contact_angle_deg: f64,

@@ -1,4 +1,4 @@
-//! What a stability analysis reports (JSON keys are a contract: DESIGN.md §7): the report of
+//! What a stability analysis reports (JSON keys are a contract: docs/contracts.md §7): the report of
 //! one operating point, its modes in the band with their energy shares, the solver's summary
 //! (with the component mode synthesis' and the substructuring's), and the coupling diagnostic
 //! of the least-damped mode. The engine that fills them is [`super::analysis`].
@@ -87,7 +87,7 @@ pub struct SolveSummary {
     pub seconds: BTreeMap<String, f64>,
 }
 
-/// The report of one stability analysis (JSON keys are a contract: DESIGN.md §7).
+/// The report of one stability analysis (JSON keys are a contract: docs/contracts.md §7).
 #[derive(Debug, Clone, Serialize)]
 pub struct StabilityReport {
     /// Modes in [f_min, f_max], by frequency.
@@ -139,7 +139,7 @@ pub enum ShareScope {
 }
 
 /// The coupling diagnostic of one contact (JSON keys `c`, `window_min`, `window_max`,
-/// `inside`: DESIGN.md §7; the others are extras).
+/// `inside`: docs/contracts.md §7; the others are extras).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ContactCoupling {
     /// c = Re[(−u_z)/(−f u_y)] at the wheel's contact point: motion into the rail over axial

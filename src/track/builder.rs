@@ -1,7 +1,7 @@
 //! Builds the track into a [`Model`]: two CHN60 rails (Timoshenko beams or extruded C3D8I
 //! solids), rigid-body sleepers, fasteners at every rail seat and the sleeper supports.
 //!
-//! Geometry (track axes, DESIGN.md §3: x along the track, y toward the high rail, z up; the
+//! Geometry (track axes, docs/contracts.md §3: x along the track, y toward the high rail, z up; the
 //! rail crowns at z = 0): each rail is inclined by β = atan(1/N) toward the track centre
 //! about its foot centre, and placed so that its gauge point, 16 mm below the crown on the
 //! gauge face, lies at y = ±gauge/2. Sleepers are rigid bodies (type III concrete: mass,

@@ -1,7 +1,7 @@
 //! The flexible wheelset: a solid mesh of revolution (two wheels and the axle, 8-node
 //! hexahedra, conforming at the wheel seats).
 //!
-//! Track axes (DESIGN §3): x along the track, y lateral (positive toward the high rail; the
+//! Track axes (docs/contracts.md §3): x along the track, y lateral (positive toward the high rail; the
 //! axle lies along y), z up. The wheelset centre (axle centre) is the `origin` passed to
 //! [`build_wheelset`], normally (x₀, 0, R₀) with R₀ the rolling radius, so that the tape
 //! circles touch the plane z = 0. The wheel at y > 0 is the high wheel, at y < 0 the low wheel,

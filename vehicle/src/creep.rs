@@ -73,7 +73,7 @@ pub struct CreepForce {
 }
 
 impl CreepForce {
-    /// Traction angle α ∈ [0°, 90°] (rad here): 0 lateral, π/2 longitudinal (DESIGN §3).
+    /// Traction angle α ∈ [0°, 90°] (rad here): 0 lateral, π/2 longitudinal (docs/contracts.md §3).
     pub fn traction_angle(&self) -> f64 {
         if self.fx == 0.0 && self.fy == 0.0 {
             0.0

@@ -1,7 +1,7 @@
 //! `corrugation-vehicle`: wheel/rail profiles, contact geometry, Hertz and Kalker contact,
 //! creep forces with saturation and quasi-static curving of a whole vehicle.
 //!
-//! Conventions (DESIGN §3): SI units inside; track axes x along travel, y lateral positive
+//! Conventions (docs/contracts.md §3): SI units inside; track axes x along travel, y lateral positive
 //! toward the **high (outer) rail**, z up. Profiles live in a per-side frame described in
 //! [`profile`].
 

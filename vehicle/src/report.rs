@@ -1,5 +1,5 @@
 //! Reports for the CLI (`corrugation geometry`, `corrugation curve`): serde structs whose field
-//! names are the JSON contract keys of DESIGN §7, human-readable tables, CSV and an SVG plot of
+//! names are the JSON contract keys of docs/contracts.md §7, human-readable tables, CSV and an SVG plot of
 //! the contact angle against the lateral displacement (paper Fig. 5 style).
 
 use crate::curving::CurvingSolution;
@@ -233,7 +233,7 @@ pub struct ContactReport {
     pub creep_force_n: [f64; 2],
     pub saturation: f64,
     pub traction_angle_deg: f64,
-    /// +1: lateral creep force on the wheel toward the high rail; −1 the reverse (DESIGN §3).
+    /// +1: lateral creep force on the wheel toward the high rail; −1 the reverse (docs/contracts.md §3).
     pub lateral_creep_sign: i32,
     /// +1: longitudinal creep force on the wheel forward (direction of travel).
     pub longitudinal_creep_sign: i32,

@@ -2,7 +2,7 @@
 //! the paper's friction work rate H.
 //!
 //! **Frame and signs.** Track axes (x forward, y toward the high rail, z normal to the track
-//! plane, up; DESIGN §3). On side σ (+1 high, −1 low) a contact with angle δ has the normal
+//! plane, up; docs/contracts.md §3). On side σ (+1 high, −1 low) a contact with angle δ has the normal
 //! n = (0, −σ sin δ, cos δ) from the rail into the wheel and the lateral tangent
 //! t = (0, cos δ, σ sin δ) (see [`crate::wheelset`]); the force of the rail on the wheel is
 //! f = N n + F_x e_x + F_y t. Following the usual derailment convention (Iwnicki (ed.),

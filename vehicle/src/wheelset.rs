@@ -17,7 +17,7 @@
 //! φ_spin = Ω·n/V. To first order η = −ψ/cos δ (the flange-contact lateral creepage) and
 //! ξ = σ Y/R − Δr/r0 − ε: the classical results.
 //!
-//! **Lateral creep sign** (DESIGN §3): for a yawed wheelset with ψ > 0 (leading wheelset of a
+//! **Lateral creep sign** (docs/contracts.md §3): for a yawed wheelset with ψ > 0 (leading wheelset of a
 //! bogie in a curve) η < 0 on both wheels, so the creep force on each wheel, F_t = −G ab C22 η
 //! (+ spin), points along +t, i.e. toward the high rail (+1), and on the rails toward the curve
 //! centre. A wheelset with ψ < 0 gets −1. The sign reported is that of the computed F_t, so the

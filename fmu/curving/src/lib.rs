@@ -1,4 +1,4 @@
-//! FMI 2.0 co-simulation export of the vehicle's quasi-static curving (DESIGN.md §6):
+//! FMI 2.0 co-simulation export of the vehicle's quasi-static curving (docs/contracts.md §6):
 //! model identifier `VehicleCurving`, built as `libcorrugation_fmu_curving.so` and packed by
 //! `corrugation fmu` into `target/fmu/VehicleCurving.fmu`.
 //!

@@ -2,7 +2,7 @@
 //! documentation, docs/fmu.md's table and the GUID are generated from it
 //! (`corrugation_fmi2::describe`), and [`crate::model`] reads and writes the values by it.
 //!
-//! Names are a contract (DESIGN.md §6): the leading wheelset's outputs carry exactly the
+//! Names are a contract (docs/contracts.md §6): the leading wheelset's outputs carry exactly the
 //! names of the WheelsetTrackStability FMU's inputs, so that an SSP system connects them by
 //! name; every wheelset k = 1…4 (leading first) is also given as `wheelset[k].…`.
 //!

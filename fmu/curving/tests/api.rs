@@ -426,7 +426,7 @@ fn model_description_is_complete() {
         .filter(|n| n.has_tag_name("ScalarVariable"))
         .filter_map(|n| n.attribute("name"))
         .collect();
-    // DESIGN.md §6, and the stability FMU's inputs but `speed` (this FMU's input).
+    // docs/contracts.md §6, and the stability FMU's inputs but `speed` (this FMU's input).
     for contract in [
         "vehicle",
         "mu",
