@@ -341,6 +341,8 @@ impl CurvingSolver {
     fn newton(&self, u0: &DVector<f64>, curve: &Curve, mu: f64) -> Result<(DVector<f64>, usize)> {
         let mut u = u0.clone();
         let (mut r, mut cs) = self.residual(&u, curve, mu)?;
+        // Iterations done when the line search found no decrease (`None`: all were used).
+        let mut stalled_after = None;
         for it in 0..self.settings.max_iterations {
             let worst = r.amax();
             if worst < self.settings.tolerance {
@@ -377,13 +379,17 @@ impl CurvingSolver {
                 lambda *= 0.5;
             }
             if !accepted {
+                stalled_after = Some(it);
                 break;
             }
         }
         let i = r.iamax();
         Err(VehicleError::NoConvergence {
-            solver: "curving Newton".into(),
-            iterations: self.settings.max_iterations,
+            solver: match stalled_after {
+                Some(_) => "curving Newton (its line search found no decrease)".into(),
+                None => "curving Newton".into(),
+            },
+            iterations: stalled_after.unwrap_or(self.settings.max_iterations),
             residual: format!("{} (N or N·m)", residual_name(i)),
             value: r[i] * FORCE_SCALE,
         })
