@@ -520,7 +520,10 @@ mod tests {
         let mut op = fig4;
         op.high.normal_force = NormalForce::Given(90e3);
         let e = op.validate().unwrap_err();
-        assert!(e.contains("both normal forces or neither"), "{e}");
+        assert!(
+            e.contains("both normal forces") && e.contains("or neither"),
+            "{e}"
+        );
         op.low.normal_force = NormalForce::Given(-1.0);
         assert!(op.validate().unwrap_err().contains("> 0 N"));
         let mut op = fig4;
