@@ -5,6 +5,7 @@ pub mod cosim;
 pub mod curve;
 pub mod fmu;
 pub mod geometry;
+pub mod model_args;
 pub mod route;
 pub mod run;
 mod run_output;

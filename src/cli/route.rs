@@ -11,10 +11,9 @@ use serde::Serialize;
 use crate::route::input::RowDefaults;
 use crate::route::result::{by_risk, rank_by_risk, table, RouteCurve};
 use crate::route::Route;
-use crate::stability::Fidelity;
 use crate::sweep::{run_to_csv, CsvSummary};
 
-use super::stability::load_config;
+use super::model_args::ModelArgs;
 use super::{finite, to_json, CliError, CliResult};
 use crate::report::route::RouteRowView;
 
@@ -87,21 +86,6 @@ pub struct RouteArgs {
     /// Default track gauge of rows without a `gauge_mm` cell (mm).
     #[arg(long, default_value_t = 1440.0, allow_negative_numbers = true)]
     gauge_mm: f64,
-    /// Stability configuration (TOML): the base of every curve.
-    #[arg(long)]
-    config: Option<PathBuf>,
-    /// Model fidelity (overrides the configuration).
-    #[arg(long, value_enum)]
-    fidelity: Option<Fidelity>,
-    /// The wheels' cross-section: a built-in wheel (paper, generic, ep2792502) or a wheel
-    /// drawing file (.toml); overrides the configuration's.
-    #[arg(long)]
-    wheel: Option<String>,
-    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
-    /// configuration estimated to need more is refused before anything is built, naming what
-    /// makes it large. Overrides `[solver] max_memory_gib`.
-    #[arg(long, value_name = "GIB")]
-    max_memory_gib: Option<f64>,
     /// Threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
@@ -115,6 +99,9 @@ pub struct RouteArgs {
     /// curves ranked and coloured by margin, ξ_min per curve, the wavelength against speed.
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
+    /// The model: --config, --fidelity, --wheel, --max-memory-gib.
+    #[command(flatten)]
+    model: ModelArgs,
 }
 
 /// The report of `corrugation route --json`.
@@ -137,13 +124,7 @@ pub const RISK_DEFINITION: &str = "lowest min_damping_ratio first, then the lowe
 
 /// Builds the route the arguments describe (all input checks, no solve).
 pub fn route_of(args: &RouteArgs) -> Result<Route, CliError> {
-    let config = load_config(
-        args.config.as_deref(),
-        None,
-        args.fidelity,
-        args.wheel.as_deref(),
-        args.max_memory_gib,
-    )?;
+    let config = args.model.load(None)?;
     let vehicle = match &args.vehicle {
         Some(path) => Vehicle::from_toml_file(path)?,
         None => Vehicle::default(),

@@ -13,8 +13,9 @@ use clap::Args;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 
 use super::fmu::{default_fmu_path, exe_context, locate_cdylib, FMU_FILE_NAME};
+use super::model_args::ModelArgs;
 pub use super::run_output::{curving_csv, damping_svg, modes_csv};
-use super::stability::{load_config, progress_on_stderr};
+use super::stability::progress_on_stderr;
 use super::{check_parent, finite, to_json, write_file, CliError, CliResult};
 use crate::fmi::package::package;
 use crate::report::run_page;
@@ -23,9 +24,7 @@ use crate::run::{
     StabilityOutcome,
 };
 use crate::stability::curving_point::{check_contact_positions, CONTACT_POSITION_TOLERANCE_MM};
-use crate::stability::{
-    curve_operating_point, Fidelity, PreparedAnalysis, StabilityConfig, StabilityReport,
-};
+use crate::stability::{curve_operating_point, PreparedAnalysis, StabilityConfig, StabilityReport};
 
 /// The long help of `corrugation run`.
 pub const LONG_ABOUT: &str = "\
@@ -104,25 +103,9 @@ pub struct RunArgs {
     /// Vehicle description (TOML; any key overrides the default A-type metro car).
     #[arg(long, value_name = "FILE.toml")]
     vehicle: Option<PathBuf>,
-    /// Stability configuration (TOML, as `stability --config`); also the FMU's configFile.
-    #[arg(long, value_name = "FILE.toml")]
-    config: Option<PathBuf>,
-    /// Model fidelity (overrides the configuration): beam or solid rails.
-    #[arg(long, value_enum)]
-    fidelity: Option<Fidelity>,
     /// Friction coefficient μ of the stability model [default: the configuration's, 0.4].
     #[arg(long, allow_negative_numbers = true)]
     mu: Option<f64>,
-    /// The wheels' cross-section: a built-in wheel (paper, generic, ep2792502) or a wheel
-    /// drawing file (.toml); overrides the configuration's `[wheelset] wheel`. The FMU route
-    /// passes it as the FMU's `wheel` parameter.
-    #[arg(long)]
-    wheel: Option<String>,
-    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
-    /// configuration estimated to need more is refused before anything is built, naming what
-    /// makes it large. Overrides `[solver] max_memory_gib`.
-    #[arg(long, value_name = "GIB")]
-    max_memory_gib: Option<f64>,
     /// The FMU to use [default: target/fmu/WheelsetTrackStability.fmu, packaged if missing].
     #[arg(long, value_name = "PATH", conflicts_with = "in_process")]
     fmu: Option<PathBuf>,
@@ -142,6 +125,9 @@ pub struct RunArgs {
     /// come from the library run in this process as well (the FMU outputs neither).
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
+    /// The model: --config, --fidelity, --wheel, --max-memory-gib.
+    #[command(flatten)]
+    model: ModelArgs,
 }
 
 impl RunArgs {
@@ -241,15 +227,10 @@ pub fn report_and_library(
         Some(path) => Vehicle::from_toml_file(path)?,
         None => Vehicle::default(),
     };
-    let mut config = load_config(
-        args.config.as_deref(),
-        args.mu,
-        args.fidelity,
-        args.wheel.as_deref(),
-        args.max_memory_gib,
-    )?;
+    let mut config = args.model.load(args.mu)?;
     adopt_vehicle_profiles(&mut config, &vehicle)?;
     let config_file = args
+        .model
         .config
         .as_deref()
         .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()));
@@ -303,8 +284,8 @@ pub fn report_and_library(
                 fmu: path,
                 config_file: config_file.as_deref(),
                 mu: args.mu,
-                fidelity: args.fidelity,
-                wheel: args.wheel.as_deref(),
+                fidelity: args.model.fidelity,
+                wheel: args.model.wheel.as_deref(),
             };
             let (outcome, info) = analyse_with_fmu(&request, &config, &op).map_err(CliError)?;
             (Route::Fmu, outcome, Some(info), *packaged)

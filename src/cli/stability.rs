@@ -1,17 +1,14 @@
 //! `corrugation stability`: the complex eigenvalue stability analysis of one operating point.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use crate::stability::model_size::ModelSizeEstimate;
 use crate::stability::vtk::mode_shape_vtk;
-use crate::stability::{
-    Fidelity, OperatingPoint, PreparedAnalysis, Shares, StabilityConfig, StabilityReport,
-    WheelPoint,
-};
-use crate::wheelset::resolve_wheel;
+use crate::stability::{OperatingPoint, PreparedAnalysis, Shares, StabilityReport, WheelPoint};
 use crate::wheelset::Side;
 use clap::Args;
 
+use super::model_args::ModelArgs;
 use super::{finite, to_json, write_file, CliError, CliResult};
 
 /// Stability of the leading wheelset and the track at one operating point: builds the
@@ -80,16 +77,6 @@ pub struct StabilityArgs {
     /// Where the low wheel's contact sits on the wheel profile (mm from the tread datum).
     #[arg(long, allow_negative_numbers = true)]
     wheel_position_low_mm: Option<f64>,
-    /// The wheels' cross-section: a built-in wheel (paper, the default, identified from the
-    /// paper's Fig. 4; generic; ep2792502) or a wheel drawing file (.toml; docs/wheelset.md);
-    /// overrides the configuration's `[wheelset] wheel`.
-    #[arg(long)]
-    wheel: Option<String>,
-    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
-    /// configuration estimated to need more is refused before anything is built, naming what
-    /// makes it large. Overrides `[solver] max_memory_gib`.
-    #[arg(long, value_name = "GIB")]
-    max_memory_gib: Option<f64>,
     /// Check the inputs and print the model's estimated size (equations, nodes, memory to
     /// assemble) without building or solving it.
     #[arg(long)]
@@ -105,13 +92,6 @@ pub struct StabilityArgs {
     /// Vehicle speed (km/h), for the corrugation wavelength v/f.
     #[arg(long, default_value_t = 70.0, allow_negative_numbers = true)]
     speed_kmh: f64,
-    /// Model fidelity (overrides the configuration): beam (Timoshenko-beam rails) or solid
-    /// (C3D8I rails).
-    #[arg(long, value_enum)]
-    fidelity: Option<Fidelity>,
-    /// Configuration file (TOML): track, rail mesh, wheelset, suspension, solver.
-    #[arg(long)]
-    config: Option<PathBuf>,
     /// Write each unstable mode shape as a VTK file (ParaView) into this directory.
     #[arg(long)]
     vtk: Option<PathBuf>,
@@ -123,44 +103,9 @@ pub struct StabilityArgs {
     /// Print the report as JSON on stdout instead of the table.
     #[arg(long)]
     json: bool,
-}
-
-/// The configuration of `--config FILE` (the defaults without it) with the `--mu`,
-/// `--fidelity`, `--wheel` and `--max-memory-gib` overrides, validated.
-pub fn load_config(
-    path: Option<&Path>,
-    mu: Option<f64>,
-    fidelity: Option<Fidelity>,
-    wheel: Option<&str>,
-    max_memory_gib: Option<f64>,
-) -> Result<StabilityConfig, CliError> {
-    let in_file = |e: String| match path {
-        Some(path) => CliError(format!("{}: {e}", path.display())),
-        None => CliError(e),
-    };
-    let mut config = match path {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-            StabilityConfig::parse_toml_str(&text).map_err(in_file)?
-        }
-        None => StabilityConfig::default(),
-    };
-    if let Some(mu) = mu {
-        config.mu = finite("--mu", mu)?;
-    }
-    if let Some(f) = fidelity {
-        config.fidelity = f;
-    }
-    if let Some(wheel) = wheel {
-        config.wheelset.wheel =
-            resolve_wheel(wheel).map_err(|e| CliError(format!("--wheel: {e}")))?;
-    }
-    if let Some(gib) = max_memory_gib {
-        config.solver.max_memory_gib = Some(finite("--max-memory-gib", gib)?);
-    }
-    config.validate().map_err(in_file)?;
-    Ok(config)
+    /// The model: --config, --fidelity, --wheel, --max-memory-gib.
+    #[command(flatten)]
+    model: ModelArgs,
 }
 
 /// A progress callback for the long stages (real modes, track substructures) that reports on
@@ -184,13 +129,7 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     if let Some(path) = &args.html {
         super::check_parent("--html", path)?;
     }
-    let mut config = load_config(
-        args.config.as_deref(),
-        args.mu,
-        args.fidelity,
-        args.wheel.as_deref(),
-        args.max_memory_gib,
-    )?;
+    let mut config = args.model.load(args.mu)?;
     if let Some(profile) = &args.wheel_profile {
         config.wheel_profile.clone_from(profile);
     }

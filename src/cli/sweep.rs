@@ -6,10 +6,9 @@ use std::path::PathBuf;
 use clap::Args;
 use corrugation_vehicle::vehicle::Vehicle;
 
-use crate::stability::Fidelity;
 use crate::sweep::{parse_specs, run_to_csv, CsvSummary, Sweep};
 
-use super::stability::load_config;
+use super::model_args::ModelArgs;
 use super::{to_json, CliError, CliResult};
 
 /// The long help of `corrugation sweep`.
@@ -86,21 +85,6 @@ pub struct SweepArgs {
     /// Vehicle description (TOML) for --from-curve; default the A-type metro car.
     #[arg(long)]
     vehicle: Option<PathBuf>,
-    /// Stability configuration (TOML): the base of every point.
-    #[arg(long)]
-    config: Option<PathBuf>,
-    /// Model fidelity (overrides the configuration).
-    #[arg(long, value_enum)]
-    fidelity: Option<Fidelity>,
-    /// The wheels' cross-section for every point: a built-in wheel (paper, generic,
-    /// ep2792502) or a wheel drawing file (.toml); overrides the configuration's.
-    #[arg(long)]
-    wheel: Option<String>,
-    /// Largest memory the model may need (GiB; default: the machine's physical memory): a
-    /// configuration estimated to need more is refused before anything is built, naming what
-    /// makes it large. Overrides `[solver] max_memory_gib`.
-    #[arg(long, value_name = "GIB")]
-    max_memory_gib: Option<f64>,
     /// Threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
@@ -110,18 +94,15 @@ pub struct SweepArgs {
     /// Print a JSON summary on stdout instead of the text summary.
     #[arg(long)]
     json: bool,
+    /// The model: --config, --fidelity, --wheel, --max-memory-gib.
+    #[command(flatten)]
+    model: ModelArgs,
 }
 
 /// Builds the sweep the arguments describe (all input checks, no solve).
 pub fn sweep_of(args: &SweepArgs) -> Result<Sweep, CliError> {
     let specs = parse_specs(&args.parameters).map_err(CliError)?;
-    let config = load_config(
-        args.config.as_deref(),
-        None,
-        args.fidelity,
-        args.wheel.as_deref(),
-        args.max_memory_gib,
-    )?;
+    let config = args.model.load(None)?;
     let mut sweep = Sweep::new(specs, config, args.from_curve);
     sweep.equilibrium_per_point = args.equilibrium_per_point;
     if let Some(path) = &args.vehicle {
