@@ -14,6 +14,7 @@
 pub mod cli;
 pub mod cosim;
 pub mod eigen;
+pub mod error;
 pub mod fe;
 pub mod fmi;
 pub mod machine;
@@ -25,3 +26,5 @@ pub mod stability;
 pub mod sweep;
 pub mod track;
 pub mod wheelset;
+
+pub use error::{Error, Result};

@@ -50,6 +50,12 @@ impl From<corrugation_vehicle::VehicleError> for CliError {
     }
 }
 
+impl From<crate::Error> for CliError {
+    fn from(e: crate::Error) -> Self {
+        CliError(e.to_string())
+    }
+}
+
 /// Result of a command.
 pub type CliResult = Result<(), CliError>;
 
