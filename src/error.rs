@@ -97,11 +97,10 @@ impl Error {
     /// Whether the user's input is at fault (a range, a malformed file, an inconsistent
     /// setting), as opposed to a solver, a file system or a resource limit.
     pub fn is_input(&self) -> bool {
-        match self.root() {
-            Error::OutOfRange { .. } | Error::InvalidInput(_) => true,
-            Error::Eigen(EigenError::Input(_)) => true,
-            _ => false,
-        }
+        matches!(
+            self.root(),
+            Error::OutOfRange { .. } | Error::InvalidInput(_) | Error::Eigen(EigenError::Input(_))
+        )
     }
 }
 
