@@ -176,12 +176,13 @@ fn main() {
 
     // The paper's curve end to end: curving → the leading wheelset's contacts (at the
     // curving's points) → the stability analysis.
-    let (curve_op, _) = curve_operating_point(
+    let curve_op = curve_operating_point(
         &Vehicle::default(),
         &Curve::paper(),
         corrugation::stability::StabilityConfig::default().mu,
     )
-    .expect("curving");
+    .expect("curving")
+    .op;
     let curve_report = prepare(&config, &curve_op, "the paper's curve")
         .analyse(&curve_op.with_mu(config.mu))
         .expect("the paper's curve");

@@ -83,12 +83,13 @@ fn the_papers_curve_end_to_end_names_the_low_rail_between_400_and_600_hz() {
     use corrugation::run::{analyse_in_process, verdict};
     use corrugation::stability::curve_operating_point;
     use corrugation_vehicle::vehicle::{Curve, Vehicle};
-    let (op, _) = curve_operating_point(
+    let op = curve_operating_point(
         &Vehicle::default(),
         &Curve::paper(),
         corrugation::stability::StabilityConfig::default().mu,
     )
-    .expect("curving");
+    .expect("curving")
+    .op;
     // End to end the contacts sit where the curving found them.
     assert!(op.high.wheel_position_m.is_some() && op.low.wheel_position_m.is_some());
     let config = StabilityConfig::default();

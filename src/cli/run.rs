@@ -24,7 +24,9 @@ use crate::run::{
     StabilityOutcome,
 };
 use crate::stability::curving_point::{check_contact_positions, CONTACT_POSITION_TOLERANCE_MM};
-use crate::stability::{curve_operating_point, PreparedAnalysis, StabilityConfig, StabilityReport};
+use crate::stability::{
+    curve_operating_point, CurvedPoint, PreparedAnalysis, StabilityConfig, StabilityReport,
+};
 
 /// The long help of `corrugation run`.
 pub const LONG_ABOUT: &str = "\
@@ -243,9 +245,13 @@ pub fn report_and_library(
     }
     let mut seconds = BTreeMap::new();
     let t = Instant::now();
-    let (op, curving) = curve_operating_point(&vehicle, &curve, config.mu).map_err(CliError)?;
+    let CurvedPoint {
+        op,
+        solution,
+        report: curving,
+    } = curve_operating_point(&vehicle, &curve, config.mu).map_err(CliError)?;
     seconds.insert("curving".to_string(), t.elapsed().as_secs_f64());
-    let contact_positions = check_contact_positions(&config, &op, &curving).map_err(CliError)?;
+    let contact_positions = check_contact_positions(&config, &op, &solution).map_err(CliError)?;
 
     let fmu = if args.in_process {
         None

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::run::{verdict, StabilityOutcome};
-use crate::stability::{OperatingPoint, StabilityConfig, StabilityReport};
+use crate::stability::{CurvedPoint, OperatingPoint, StabilityConfig, StabilityReport};
 use crate::sweep::{
     fmt_value, CsvStudy, ExecutionStats, LeadingCurving, Plan, PlannedPoint, PointOutcome,
     CURVING_COLUMNS, ERROR_COLUMN, OPERATING_POINT_COLUMNS, RESULT_COLUMNS,
@@ -116,7 +116,7 @@ impl Route {
         let config = self.config_of(input)?;
         let solver = corrugation_vehicle::curving_solver(&input.vehicle, &input.curve)
             .map_err(|e| format!("curving: {e}"))?;
-        let (op, report) =
+        let CurvedPoint { op, report, .. } =
             crate::stability::curving_point::operating_point_on(&solver, &input.curve, config.mu)?;
         let curving = LeadingCurving::of(&report).ok_or("the curving report has no wheelsets")?;
         Ok(Resolved {

@@ -19,52 +19,66 @@
 //! * saturation |F|/(μN) as the curving solver reports it, clamped into [0, 1] (the solver's
 //!   saturated law can return 1 + 1 ulp).
 //! * speed: the curve's (m/s); μ: the stability model's, given by the caller.
+//!
+//! Everything is read from the solution's contact states in SI (radians, metres), the numbers
+//! the curving computed, not from its report's degrees and millimetres.
 
 use corrugation_vehicle::curving::CurvingSolution;
-use corrugation_vehicle::report::{ContactReport, CurveReport};
+use corrugation_vehicle::report::CurveReport;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
+use corrugation_vehicle::wheelset::{ContactState, WheelsetContacts};
 use corrugation_vehicle::{curving_solver, FLANGE_ANGLE};
 
 use super::operating_point::{NormalForce, OperatingPoint, Sign, WheelPoint};
 use super::placement::ContactPlacement;
-use crate::wheelset::{Side, WheelGroup};
+use crate::wheelset::Side;
 
-/// One wheel of the operating point from its curving contact report (`side` names the wheel
-/// in errors): δ, N, the saturation and the contact position of the principal point; α and
-/// the signs as the vehicle crate computed them from the creep force
-/// (`corrugation_vehicle::creep::CreepForce::traction_angle`, docs/contracts.md §3), not again here.
-pub fn wheel_point(contact: &ContactReport, side: &str) -> Result<WheelPoint, String> {
-    let n = contact.normal_force_n;
+/// The principal contact of one wheel of a solved wheelset
+/// ([`WheelsetContacts::principal`]); `wheel` names it in the error ("high wheel of …").
+fn principal<'a>(
+    contacts: &'a WheelsetContacts,
+    side: Side,
+    wheel: &str,
+) -> Result<&'a ContactState, String> {
+    contacts
+        .principal(side)
+        .ok_or_else(|| format!("the {wheel} has no contact point"))
+}
+
+/// One wheel of the operating point from the contacts of a solved wheelset: δ, N, the
+/// saturation and the position on the wheel profile of the principal point; α and the signs
+/// from its creep force (`corrugation_vehicle::creep::CreepForce::traction_angle`,
+/// docs/contracts.md §3). `wheel` names the wheel in errors ("high wheel of wheelset 2").
+pub fn wheel_point(
+    contacts: &WheelsetContacts,
+    side: Side,
+    wheel: &str,
+) -> Result<WheelPoint, String> {
+    let contact = principal(contacts, side, wheel)?;
+    let n = contact.normal_force;
     if !(n.is_finite() && n > 0.0) {
+        return Err(format!("the {wheel} has no contact (normal force {n} N)"));
+    }
+    let (fx, fy) = (contact.creep.fx, contact.creep.fy);
+    let delta = contact.point.contact_angle;
+    if !(fx.is_finite() && fy.is_finite() && delta.is_finite()) {
         return Err(format!(
-            "the {side} wheel of the leading wheelset has no contact (normal force {n} N)"
+            "the {wheel}'s curving contact is not finite (δ {delta} rad, F {fx} / {fy} N)"
         ));
     }
-    let [fx, fy] = contact.creep_force_n;
-    if !(fx.is_finite()
-        && fy.is_finite()
-        && contact.contact_angle_deg.is_finite()
-        && contact.traction_angle_deg.is_finite())
-    {
-        return Err(format!(
-            "the {side} wheel's curving contact is not finite (δ {}°, F {fx} / {fy} N)",
-            contact.contact_angle_deg
-        ));
-    }
-    let sign = |v: i32| if v >= 0 { Sign::Plus } else { Sign::Minus };
-    let saturation = if contact.saturation.is_finite() {
-        contact.saturation.clamp(0.0, 1.0)
-    } else {
-        1.0
-    };
+    let saturation = contact.creep.saturation;
     Ok(WheelPoint {
-        contact_angle_rad: contact.contact_angle_deg.to_radians(),
-        traction_angle_rad: contact.traction_angle_deg.to_radians(),
-        lateral_creep: sign(contact.lateral_creep_sign),
-        longitudinal_creep: sign(contact.longitudinal_creep_sign),
-        saturation,
+        contact_angle_rad: delta,
+        traction_angle_rad: contact.creep.traction_angle(),
+        lateral_creep: Sign::of(fy),
+        longitudinal_creep: Sign::of(fx),
+        saturation: if saturation.is_finite() {
+            saturation.clamp(0.0, 1.0)
+        } else {
+            1.0
+        },
         normal_force: NormalForce::Given(n),
-        wheel_position_m: contact.points.first().map(|p| p.wheel_position_mm * 1e-3),
+        wheel_position_m: Some(contact.point.s_wheel),
     })
 }
 
@@ -93,53 +107,52 @@ impl ContactPositionCheck {
 /// profile has at more than one place).
 pub const CONTACT_POSITION_TOLERANCE_MM: f64 = 1.0;
 
-/// The leading wheelset's contacts [high, low] as the curving report has them and as the
-/// contact angles of `op` alone would place them on the profiles of `config`. The curving's
-/// elastic contact and the wheelset's roll (≈ 1 mrad) make the two differ by a fraction of a
+/// The leading wheelset's contacts [high, low] as the curving solved them and as the contact
+/// angles of `op` alone would place them on the profiles of `config`. The curving's elastic
+/// contact and the wheelset's roll (≈ 1 mrad) make the two differ by a fraction of a
 /// millimetre.
 pub fn check_contact_positions(
     config: &super::StabilityConfig,
     op: &OperatingPoint,
-    report: &CurveReport,
+    solution: &CurvingSolution,
 ) -> Result<[ContactPositionCheck; 2], String> {
-    let leading = report
-        .wheelsets
-        .first()
-        .ok_or("the curving report has no wheelsets")?;
+    let leading = leading_contacts(solution)?;
     let by_angles = ContactPlacement::new(config)?
         .place([op.high.contact_angle_rad, op.low.contact_angle_rad])?;
-    let check = |j: usize, contact: &ContactReport| {
-        let point = contact.points.first().ok_or_else(|| {
-            format!(
-                "the {} has no contact point",
-                [Side::High, Side::Low][j].group_name()
-            )
-        })?;
+    let check = |j: usize, side: Side| {
+        let point = principal(leading, side, LEADING[j])?;
         Ok::<_, String>(ContactPositionCheck {
-            curving_wheel_position_mm: point.wheel_position_mm,
+            curving_wheel_position_mm: point.point.s_wheel * 1e3,
             model_wheel_position_mm: by_angles[j] * 1e3,
         })
     };
-    Ok([
-        check(0, &leading.contacts.high)?,
-        check(1, &leading.contacts.low)?,
-    ])
+    Ok([check(0, Side::High)?, check(1, Side::Low)?])
 }
 
-/// The leading wheelset's operating point in the curving report of `solution`, at the
-/// stability model's friction coefficient `mu`; the speed is the curve's (m/s).
-pub fn operating_point_from_report(
+/// The contacts of the leading wheelset (wheelset 1) of a solution.
+fn leading_contacts(solution: &CurvingSolution) -> Result<&WheelsetContacts, String> {
+    solution
+        .contacts
+        .first()
+        .ok_or_else(|| "the curving solution has no wheelsets".to_string())
+}
+
+/// The leading wheelset's wheels as errors name them.
+const LEADING: [&str; 2] = [
+    "high wheel of the leading wheelset",
+    "low wheel of the leading wheelset",
+];
+
+/// The leading wheelset's operating point in `solution`, at the stability model's friction
+/// coefficient `mu`; the speed is the curve's (m/s).
+pub fn operating_point_from_solution(
     solution: &CurvingSolution,
-    report: &CurveReport,
     mu: f64,
 ) -> Result<OperatingPoint, String> {
-    let leading = report
-        .wheelsets
-        .first()
-        .ok_or("the curving report has no wheelsets")?;
+    let leading = leading_contacts(solution)?;
     OperatingPoint {
-        high: wheel_point(&leading.contacts.high, "high")?,
-        low: wheel_point(&leading.contacts.low, "low")?,
+        high: wheel_point(leading, Side::High, LEADING[0])?,
+        low: wheel_point(leading, Side::Low, LEADING[1])?,
         speed_mps: solution.curve.speed_mps,
         mu,
     }
@@ -147,14 +160,25 @@ pub fn operating_point_from_report(
 }
 
 /// Solves the curving of `vehicle` on `curve` and returns the leading wheelset's operating
-/// point (at the stability model's μ `mu`) with the curving report it came from.
+/// point (at the stability model's μ `mu`), the solution it came from and its report.
 pub fn curve_operating_point(
     vehicle: &Vehicle,
     curve: &Curve,
     mu: f64,
-) -> Result<(OperatingPoint, CurveReport), String> {
+) -> Result<CurvedPoint, String> {
     let solver = curving_solver(vehicle, curve).map_err(|e| format!("curving: {e}"))?;
     operating_point_on(&solver, curve, mu)
+}
+
+/// An operating point from the curving, with the solution and the report it came from.
+#[derive(Debug, Clone)]
+pub struct CurvedPoint {
+    /// The leading wheelset's operating point.
+    pub op: OperatingPoint,
+    /// The curving solution.
+    pub solution: CurvingSolution,
+    /// Its report.
+    pub report: CurveReport,
 }
 
 /// As [`curve_operating_point`] with a prepared curving solver (built for the curve's gauge),
@@ -163,10 +187,15 @@ pub fn operating_point_on(
     solver: &corrugation_vehicle::curving::CurvingSolver,
     curve: &Curve,
     mu: f64,
-) -> Result<(OperatingPoint, CurveReport), String> {
+) -> Result<CurvedPoint, String> {
     let solution = solver.solve(curve).map_err(|e| format!("curving: {e}"))?;
+    let op = operating_point_from_solution(&solution, mu)?;
     let report = CurveReport::new(&solution, FLANGE_ANGLE);
-    Ok((operating_point_from_report(&solution, &report, mu)?, report))
+    Ok(CurvedPoint {
+        op,
+        solution,
+        report,
+    })
 }
 
 #[cfg(test)]
@@ -175,7 +204,7 @@ mod tests {
 
     #[test]
     fn paper_curve_gives_the_leading_wheelsets_contacts() {
-        let (op, report) =
+        let CurvedPoint { op, report, .. } =
             curve_operating_point(&Vehicle::default(), &Curve::paper(), 0.4).unwrap();
         let (h, l) = (op.high, op.low);
         assert!(
@@ -195,7 +224,7 @@ mod tests {
             "{l:?}"
         );
         assert_eq!((h.lateral_creep, l.lateral_creep), (Sign::Plus, Sign::Plus));
-        // The report's own signs and traction angles agree with the mapping.
+        // The report describes the same principal points, in degrees and millimetres.
         let c = &report.wheelsets[0].contacts;
         for (w, r) in [(h, &c.high), (l, &c.low)] {
             assert_eq!(w.lateral_creep.value(), r.lateral_creep_sign as f64);
@@ -204,6 +233,10 @@ mod tests {
                 r.longitudinal_creep_sign as f64
             );
             assert!((w.traction_angle_rad.to_degrees() - r.traction_angle_deg).abs() < 1e-9);
+            assert!((w.contact_angle_rad.to_degrees() - r.contact_angle_deg).abs() < 1e-9);
+            assert_eq!(w.normal_force.given(), Some(r.normal_force_n));
+            let position_mm = w.wheel_position_m.unwrap() * 1e3;
+            assert!((position_mm - r.points[0].wheel_position_mm).abs() < 1e-9);
             assert!(w.saturation > 0.0 && w.saturation <= 1.0);
         }
         assert!((op.speed_mps - 70.0 / 3.6).abs() < 1e-12);
@@ -212,46 +245,32 @@ mod tests {
 
     #[test]
     fn signs_and_traction_angle_follow_the_creep_force() {
-        let (_, report) = curve_operating_point(&Vehicle::default(), &Curve::paper(), 0.4).unwrap();
-        let mut contact = report.wheelsets[0].contacts.low.clone();
-        // The report's α and signs as the vehicle crate derives them from a creep force.
-        let with_force = |contact: &mut ContactReport, fx: f64, fy: f64| {
-            let force = corrugation_vehicle::creep::CreepForce {
-                fx,
-                fy,
-                saturation: contact.saturation,
-            };
-            contact.creep_force_n = [fx, fy];
-            contact.traction_angle_deg = force.traction_angle().to_degrees();
-            contact.lateral_creep_sign = if fy >= 0.0 { 1 } else { -1 };
-            contact.longitudinal_creep_sign = if fx >= 0.0 { 1 } else { -1 };
+        let CurvedPoint { solution, .. } =
+            curve_operating_point(&Vehicle::default(), &Curve::paper(), 0.4).unwrap();
+        // The leading wheelset's low wheel alone, its creep force set by hand.
+        let mut contacts = solution.contacts[0].clone();
+        contacts.points = vec![contacts.principal(Side::Low).unwrap().clone()];
+        let with_force = |contacts: &mut WheelsetContacts, fx: f64, fy: f64| {
+            contacts.points[0].creep.fx = fx;
+            contacts.points[0].creep.fy = fy;
+            wheel_point(contacts, Side::Low, "low wheel")
         };
-        with_force(&mut contact, -3.0, -3.0);
-        contact.saturation = 1.0 + 1e-15;
-        let w = wheel_point(&contact, "low").unwrap();
+        contacts.points[0].creep.saturation = 1.0 + 1e-15;
+        let w = with_force(&mut contacts, -3.0, -3.0).unwrap();
         assert_eq!(
             (w.lateral_creep.value(), w.longitudinal_creep.value()),
             (-1.0, -1.0)
         );
         assert!((w.traction_angle_rad.to_degrees() - 45.0).abs() < 1e-12);
         assert_eq!(w.saturation, 1.0);
-        with_force(&mut contact, 0.0, 5.0);
-        assert_eq!(
-            wheel_point(&contact, "low")
-                .unwrap()
-                .traction_angle_rad
-                .to_degrees(),
-            0.0
-        );
-        with_force(&mut contact, 5.0, 0.0);
-        assert_eq!(
-            wheel_point(&contact, "low")
-                .unwrap()
-                .traction_angle_rad
-                .to_degrees(),
-            90.0
-        );
-        contact.normal_force_n = 0.0;
-        assert!(wheel_point(&contact, "low").is_err());
+        let lateral = with_force(&mut contacts, 0.0, 5.0).unwrap();
+        assert_eq!(lateral.traction_angle_rad, 0.0);
+        let longitudinal = with_force(&mut contacts, 5.0, 0.0).unwrap();
+        assert_eq!(longitudinal.traction_angle_rad.to_degrees(), 90.0);
+        contacts.points[0].normal_force = 0.0;
+        let e = wheel_point(&contacts, Side::Low, "low wheel").unwrap_err();
+        assert_eq!(e, "the low wheel has no contact (normal force 0 N)");
+        let e = wheel_point(&contacts, Side::High, "high wheel").unwrap_err();
+        assert_eq!(e, "the high wheel has no contact point");
     }
 }

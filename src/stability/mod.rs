@@ -27,6 +27,6 @@ pub mod vtk;
 
 pub use analysis::{analyse, PreparedAnalysis};
 pub use config::{Fidelity, StabilityConfig};
-pub use curving_point::{curve_operating_point, operating_point_from_report};
+pub use curving_point::{curve_operating_point, operating_point_from_solution, CurvedPoint};
 pub use operating_point::{NormalForce, OperatingPoint, Sign, WheelPoint};
 pub use report::{ModeReport, ShareScope, Shares, SolveSummary, StabilityReport};

@@ -461,12 +461,11 @@ impl Sweep {
                     let mut vehicle = self.vehicle.clone();
                     vehicle.contact.mu = f64::from_bits(key[3]);
                     // μ of the stability model is the point's, set by `overridden`.
-                    let result =
-                        curve_operating_point(&vehicle, &curve, 0.0).and_then(|(op, r)| {
-                            let leading = LeadingCurving::of(&r)
-                                .ok_or("the curving report has no wheelsets")?;
-                            Ok((op, leading))
-                        });
+                    let result = curve_operating_point(&vehicle, &curve, 0.0).and_then(|point| {
+                        let leading = LeadingCurving::of(&point.report)
+                            .ok_or("the curving report has no wheelsets")?;
+                        Ok((point.op, leading))
+                    });
                     (key, result)
                 })
                 .collect()

@@ -323,15 +323,15 @@ fn sign(v: f64) -> i32 {
     }
 }
 
+/// One wheel's report from its points `pts`, largest normal force first
+/// ([`crate::wheelset::WheelsetContacts::on`]).
 fn contact_report(
     side: Side,
-    points: &[&ContactState],
+    pts: &[&ContactState],
     angle_of_attack_rad: f64,
     settings: &FigureSettings,
 ) -> ContactReport {
-    let mut pts: Vec<&ContactState> = points.to_vec();
-    pts.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));
-    let f: WheelFigures = wheel_figures(side, &pts, angle_of_attack_rad, settings);
+    let f: WheelFigures = wheel_figures(side, pts, angle_of_attack_rad, settings);
     let Some(p) = pts.first() else {
         return ContactReport {
             contact_angle_deg: 0.0,
@@ -404,14 +404,13 @@ impl CurveReport {
             .map(|j| {
                 let w = &sol.state.wheelsets[j];
                 let c = &sol.contacts[j];
-                let side = |s: Side| c.points.iter().filter(|p| p.side == s).collect::<Vec<_>>();
                 let ab = sol.axle_boxes[j];
                 WheelsetReport {
                     lateral_displacement_mm: w.y * 1e3,
                     angle_of_attack_mrad: w.yaw * 1e3,
                     contacts: Sides {
-                        high: contact_report(Side::High, &side(Side::High), w.yaw, &settings),
-                        low: contact_report(Side::Low, &side(Side::Low), w.yaw, &settings),
+                        high: contact_report(Side::High, &c.on(Side::High), w.yaw, &settings),
+                        low: contact_report(Side::Low, &c.on(Side::Low), w.yaw, &settings),
                     },
                     axle_box: ab.map(|(vertical_n, lateral_n)| AxleBoxReport {
                         vertical_n,

@@ -124,6 +124,22 @@ pub struct WheelsetContacts {
     pub axle: Vector3<f64>,
 }
 
+impl WheelsetContacts {
+    /// The contact points of one wheel, largest normal force first (equal forces in their
+    /// order in `points`).
+    pub fn on(&self, side: Side) -> Vec<&ContactState> {
+        let mut on: Vec<&ContactState> = self.points.iter().filter(|p| p.side == side).collect();
+        on.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));
+        on
+    }
+
+    /// The wheel's principal contact point: the one with the largest normal force, the point
+    /// the reports describe first and the stability model takes (docs/contracts.md §3).
+    pub fn principal(&self, side: Side) -> Option<&ContactState> {
+        self.on(side).first().copied()
+    }
+}
+
 impl ContactModel {
     /// Builds the model; `young`, `poisson` are the steel's (same for wheel and rail).
     pub fn new(

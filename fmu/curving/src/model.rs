@@ -8,7 +8,7 @@
 //!   fmi2ExitInitializationMode, after which `mu` reads back the value used.
 //! * Each computation builds the curve {R = `radius`, v = `speed`, h = `cant`, base 1.5 m,
 //!   gauge `gauge`} and solves it with `corrugation_vehicle`'s `CurvingSolver::solve`, the
-//!   solver of `corrugation curve` and `corrugation run`; the outputs are the report's
+//!   solver of `corrugation curve` and `corrugation run`; the outputs are the solution's
 //!   wheelsets mapped by `corrugation::stability::curving_point::wheel_point` (the mapping
 //!   `corrugation run` uses to feed the stability analysis), Y/Q from the report.
 //! * Cache: the solver (contact geometry tables of the profiles at the gauge) is built once
@@ -30,7 +30,9 @@ use corrugation::stability::curving_point::wheel_point;
 use corrugation_fmi2::{Interface, Outcome, Value, Values};
 use corrugation_vehicle::curving::CurvingSolver;
 use corrugation_vehicle::report::{CurveReport, WheelsetReport};
+use corrugation_vehicle::side::Side;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
+use corrugation_vehicle::wheelset::WheelsetContacts;
 use corrugation_vehicle::{curving_solver, FLANGE_ANGLE};
 
 use crate::variables::{
@@ -80,12 +82,17 @@ pub fn resolve_vehicle_path(path: &str, resource_dir: Option<&Path>) -> PathBuf 
     }
 }
 
-/// One wheelset's outputs from its report (`k` 0-based, for the error text).
-pub fn wheelset_point(w: &WheelsetReport, k: usize) -> Result<WheelsetPoint, String> {
-    let side = |s: &str| format!("{s} (wheelset {})", k + 1);
+/// One wheelset's outputs: its wheels from the solution's contacts (`contacts`), Y/Q and the
+/// pose from its report (`w`); `k` 0-based, for the error text.
+pub fn wheelset_point(
+    contacts: &WheelsetContacts,
+    w: &WheelsetReport,
+    k: usize,
+) -> Result<WheelsetPoint, String> {
+    let wheel = |s: &str| format!("{s} wheel of wheelset {}", k + 1);
     Ok(WheelsetPoint {
-        high: wheel_point(&w.contacts.high, &side("high"))?,
-        low: wheel_point(&w.contacts.low, &side("low"))?,
+        high: wheel_point(contacts, Side::High, &wheel("high"))?,
+        low: wheel_point(contacts, Side::Low, &wheel("low"))?,
         y_over_q: [w.contacts.high.y_over_q, w.contacts.low.y_over_q],
         lateral_displacement_m: w.lateral_displacement_mm * 1e-3,
         angle_of_attack_rad: w.angle_of_attack_mrad * 1e-3,
@@ -286,7 +293,7 @@ impl corrugation_fmi2::Model for Model {
             .wheelsets
             .iter()
             .enumerate()
-            .map(|(k, w)| wheelset_point(w, k))
+            .map(|(k, w)| wheelset_point(&solution.contacts[k], w, k))
             .collect::<Result<Vec<_>, _>>()?;
         self.write_outputs(&points);
         events(&format!(

@@ -45,9 +45,10 @@ fn initialised<'a>(api: &'a support::capi::Api, name: &str) -> Inst<'a> {
 /// The outputs of wheelset `k` (1-based) as the FMU names them, with the values
 /// `corrugation curve`'s report gives (the mapping of `corrugation run`).
 fn expected(curve: &Curve, k: usize) -> Vec<(String, f64)> {
-    let (_, report) = corrugation_vehicle::curve_report(&Vehicle::default(), curve).unwrap();
+    let (solution, report) = corrugation_vehicle::curve_report(&Vehicle::default(), curve).unwrap();
     let w = &report.wheelsets[k - 1];
-    let p = corrugation_fmu_curving::model::wheelset_point(w, k - 1).unwrap();
+    let p = corrugation_fmu_curving::model::wheelset_point(&solution.contacts[k - 1], w, k - 1)
+        .unwrap();
     let mut out = Vec::new();
     for (side, input, c) in [
         ("High", p.high, &w.contacts.high),
@@ -112,12 +113,13 @@ fn outputs_equal_corrugation_curve_and_the_run_mapping() {
     }
     assert_eq!(inst.integer("contactPositionsGiven"), 1);
     // `corrugation run`'s operating point, input by input.
-    let (op, _) = curve_operating_point(
+    let op = curve_operating_point(
         &Vehicle::default(),
         &curve,
         corrugation::stability::StabilityConfig::default().mu,
     )
-    .unwrap();
+    .unwrap()
+    .op;
     assert_eq!(inst.real("contactAngleHigh"), op.high.contact_angle_deg());
     assert_eq!(
         inst.real("normalForceLow"),
@@ -249,12 +251,13 @@ fn a_vehicle_file_and_mu_are_parameters() {
     assert_eq!(inst.exit(), OK, "{:?}", inst.log());
     let mut vehicle = Vehicle::from_toml_file(&file).unwrap();
     vehicle.contact.mu = 0.3;
-    let (op, _) = curve_operating_point(
+    let op = curve_operating_point(
         &vehicle,
         &Curve::paper(),
         corrugation::stability::StabilityConfig::default().mu,
     )
-    .unwrap();
+    .unwrap()
+    .op;
     assert_eq!(
         inst.real("normalForceHigh"),
         op.high.normal_force.given().unwrap()
