@@ -1,5 +1,5 @@
 //! The operating-point parameter table (src/stability/parameters.rs) against what it drives:
-//! the `stability` flags (name, default), the sweep's names, columns and checks, and
+//! the `stability` flags (name, default, help: made from it), the sweep's names, columns and checks, and
 //! docs/parameters.md (regenerated with `CORRUGATION_UPDATE_DOCS=1`). The FMU's inputs are
 //! checked against it in fmu/src/variables.rs.
 
@@ -24,6 +24,12 @@ fn stability_flags_are_the_tables() {
         assert_eq!(
             default,
             p.default.into_iter().collect::<Vec<_>>(),
+            "--{}",
+            p.name
+        );
+        assert_eq!(
+            arg.get_help().map(|h| h.to_string()).as_deref(),
+            Some(p.help),
             "--{}",
             p.name
         );

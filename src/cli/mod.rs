@@ -6,6 +6,7 @@ pub mod curve;
 pub mod fmu;
 pub mod geometry;
 pub mod model_args;
+pub mod operating_point_args;
 pub mod route;
 pub mod run;
 mod run_output;

@@ -3,12 +3,14 @@
 use std::path::PathBuf;
 
 use crate::stability::model_size::ModelSizeEstimate;
+use crate::stability::parameters::{wheel_rows, Parameter, MU, SPEED, TRACTION_ANGLE};
 use crate::stability::vtk::mode_shape_vtk;
 use crate::stability::{OperatingPoint, PreparedAnalysis, Shares, StabilityReport, WheelPoint};
 use crate::wheelset::Side;
 use clap::Args;
 
 use super::model_args::ModelArgs;
+use super::operating_point_args::OperatingPointArgs;
 use super::{finite, to_json, write_file, CliError, CliResult};
 
 /// Stability of the leading wheelset and the track at one operating point: builds the
@@ -25,58 +27,9 @@ use super::{finite, to_json, write_file, CliError, CliResult};
 /// Example: `corrugation stability --traction-angle-deg 30 --json > report.json`
 #[derive(Args, Debug)]
 pub struct StabilityArgs {
-    /// Contact angle of the high (outer) wheel (deg).
-    #[arg(long, default_value_t = 37.02, allow_negative_numbers = true)]
-    contact_angle_high_deg: f64,
-    /// Contact angle of the low (inner) wheel (deg).
-    #[arg(long, default_value_t = 1.53, allow_negative_numbers = true)]
-    contact_angle_low_deg: f64,
-    /// Traction angle α of both wheels (deg): 0 lateral, 90 longitudinal saturated creep.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    traction_angle_deg: f64,
-    /// Traction angle α of the high wheel (deg); overrides --traction-angle-deg.
-    #[arg(long, allow_negative_numbers = true)]
-    traction_angle_high_deg: Option<f64>,
-    /// Traction angle α of the low wheel (deg); overrides --traction-angle-deg.
-    #[arg(long, allow_negative_numbers = true)]
-    traction_angle_low_deg: Option<f64>,
-    /// Lateral creep-force sign on the high wheel (+1: toward the high rail).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    lateral_creep_sign_high: f64,
-    /// Lateral creep-force sign on the low wheel (+1: toward the high rail).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    lateral_creep_sign_low: f64,
-    /// Longitudinal creep-force sign on the high wheel (+1: along the direction of travel;
-    /// matters only for α > 0).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    longitudinal_creep_sign_high: f64,
-    /// Longitudinal creep-force sign on the low wheel (+1: along the direction of travel).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    longitudinal_creep_sign_low: f64,
-    /// Creep saturation |F|/(μN) of the high wheel (1 = saturated): scales its friction term.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    saturation_high: f64,
-    /// Creep saturation |F|/(μN) of the low wheel (1 = saturated).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    saturation_low: f64,
-    /// Friction coefficient μ (overrides the configuration).
-    #[arg(long, allow_negative_numbers = true)]
-    mu: Option<f64>,
-    /// Normal force on the high wheel (N); default from the wheelset's equilibrium.
-    #[arg(long, allow_negative_numbers = true)]
-    normal_force_high_n: Option<f64>,
-    /// Normal force on the low wheel (N); default from the wheelset's equilibrium.
-    #[arg(long, allow_negative_numbers = true)]
-    normal_force_low_n: Option<f64>,
-    /// Where the high wheel's contact sits on the wheel profile (mm from the tread datum,
-    /// toward the field side), e.g. from `corrugation curve --json`; default: where the
-    /// profile pair's rigid contact gives both contact angles at one lateral displacement of
-    /// the wheelset (docs/model.md, src/stability/placement.rs).
-    #[arg(long, allow_negative_numbers = true)]
-    wheel_position_high_mm: Option<f64>,
-    /// Where the low wheel's contact sits on the wheel profile (mm from the tread datum).
-    #[arg(long, allow_negative_numbers = true)]
-    wheel_position_low_mm: Option<f64>,
+    /// The operating point: one flag per row of the parameter table.
+    #[command(flatten)]
+    point: OperatingPointArgs,
     /// Check the inputs and print the model's estimated size (equations, nodes, memory to
     /// assemble) without building or solving it.
     #[arg(long)]
@@ -89,9 +42,6 @@ pub struct StabilityArgs {
     /// `rail_profile`).
     #[arg(long)]
     rail_profile: Option<String>,
-    /// Vehicle speed (km/h), for the corrugation wavelength v/f.
-    #[arg(long, default_value_t = 70.0, allow_negative_numbers = true)]
-    speed_kmh: f64,
     /// Write each unstable mode shape as a VTK file (ParaView) into this directory.
     #[arg(long)]
     vtk: Option<PathBuf>,
@@ -129,7 +79,7 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     if let Some(path) = &args.html {
         super::check_parent("--html", path)?;
     }
-    let mut config = args.model.load(args.mu)?;
+    let mut config = args.model.load(args.point.value(&MU))?;
     if let Some(profile) = &args.wheel_profile {
         config.wheel_profile.clone_from(profile);
     }
@@ -146,7 +96,7 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         }
         return Ok(());
     }
-    let op = operating_point(args, config.mu)?;
+    let op = operating_point(&args.point, config.mu)?;
     let started = std::time::Instant::now();
     let mut progress = progress_on_stderr(started);
     let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
@@ -180,71 +130,46 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     Ok(())
 }
 
-/// The operating point of the flags, at friction coefficient `mu`: each value checked for
-/// being finite here (naming its flag), the ranges by [`OperatingPoint::validate`]; the
+/// The operating point of the table's flags, at friction coefficient `mu`: each value checked
+/// for being finite here (naming its flag), the ranges by [`OperatingPoint::validate`]; the
 /// traction angles by [`OperatingPoint::set_traction_angles`] (`--traction-angle-deg` for
 /// both wheels, a wheel's own flag over it).
-pub fn operating_point(args: &StabilityArgs, mu: f64) -> Result<OperatingPoint, CliError> {
-    let wheel = |side: Side,
-                 delta: f64,
-                 signs: [f64; 2],
-                 saturation: f64,
-                 n: Option<f64>,
-                 position_mm: Option<f64>|
-     -> Result<WheelPoint, CliError> {
-        let name = if side == Side::High { "high" } else { "low" };
-        let n = n
-            .map(|n| finite(&format!("--normal-force-{name}-n"), n))
-            .transpose()?;
-        let position_m = position_mm
-            .map(|s| finite(&format!("--wheel-position-{name}-mm"), s).map(|s| s * 1e-3))
-            .transpose()?;
+pub fn operating_point(point: &OperatingPointArgs, mu: f64) -> Result<OperatingPoint, CliError> {
+    let given = |row: &Parameter| {
+        point
+            .value(row)
+            .map(|v| finite(&format!("--{}", row.name), v))
+            .transpose()
+    };
+    let with_default =
+        |row: &Parameter| finite(&format!("--{}", row.name), point.value_or_default(row));
+    let wheel = |side: Side| -> Result<WheelPoint, CliError> {
+        let rows = wheel_rows(side);
         WheelPoint::from_degrees(
             side,
-            finite(&format!("--contact-angle-{name}-deg"), delta)?,
+            with_default(rows.contact_angle)?,
             0.0,
-            signs,
-            finite(&format!("--saturation-{name}"), saturation)?,
-            n,
-            position_m,
+            [
+                with_default(rows.lateral_creep_sign)?,
+                with_default(rows.longitudinal_creep_sign)?,
+            ],
+            with_default(rows.saturation)?,
+            given(rows.normal_force)?,
+            given(rows.wheel_position)?.map(|mm| mm * 1e-3),
         )
         .map_err(CliError)
     };
-    let traction = |flag: &str, alpha: Option<f64>| {
-        alpha
-            .map(|a| finite(flag, a).map(f64::to_radians))
-            .transpose()
-    };
+    let traction = |row: &Parameter| Ok::<_, CliError>(given(row)?.map(f64::to_radians));
     let mut op = OperatingPoint {
-        high: wheel(
-            Side::High,
-            args.contact_angle_high_deg,
-            [
-                args.lateral_creep_sign_high,
-                args.longitudinal_creep_sign_high,
-            ],
-            args.saturation_high,
-            args.normal_force_high_n,
-            args.wheel_position_high_mm,
-        )?,
-        low: wheel(
-            Side::Low,
-            args.contact_angle_low_deg,
-            [
-                args.lateral_creep_sign_low,
-                args.longitudinal_creep_sign_low,
-            ],
-            args.saturation_low,
-            args.normal_force_low_n,
-            args.wheel_position_low_mm,
-        )?,
-        speed_mps: finite("--speed-kmh", args.speed_kmh)? / 3.6,
+        high: wheel(Side::High)?,
+        low: wheel(Side::Low)?,
+        speed_mps: with_default(&SPEED)? / 3.6,
         mu,
     };
     op.set_traction_angles(
-        traction("--traction-angle-deg", Some(args.traction_angle_deg))?,
-        traction("--traction-angle-high-deg", args.traction_angle_high_deg)?,
-        traction("--traction-angle-low-deg", args.traction_angle_low_deg)?,
+        traction(&TRACTION_ANGLE)?,
+        traction(wheel_rows(Side::High).traction_angle)?,
+        traction(wheel_rows(Side::Low).traction_angle)?,
     );
     op.validated().map_err(CliError)
 }

@@ -249,7 +249,7 @@ mod tests {
             curve_operating_point(&Vehicle::default(), &Curve::paper(), 0.4).unwrap();
         // The leading wheelset's low wheel alone, its creep force set by hand.
         let mut contacts = solution.contacts[0].clone();
-        contacts.points = vec![contacts.principal(Side::Low).unwrap().clone()];
+        contacts.points = vec![*contacts.principal(Side::Low).unwrap()];
         let with_force = |contacts: &mut WheelsetContacts, fx: f64, fy: f64| {
             contacts.points[0].creep.fx = fx;
             contacts.points[0].creep.fy = fy;

@@ -2,8 +2,8 @@
 //! sweep name, CSV column, FMU variable, symbol, units, bounds, default, help and what a
 //! change costs. The operating point's validation ([`super::OperatingPoint::validate`]), the
 //! sweep's names, columns, help and value checks (src/sweep/spec.rs), the FMU's input rows
-//! (fmu/src/variables.rs) and docs/parameters.md ([`markdown_table`]) read it; a test checks
-//! the `stability` flags against it.
+//! (fmu/src/variables.rs), the `stability` flags (src/cli/operating_point_args.rs) and
+//! docs/parameters.md ([`markdown_table`]) are made from it.
 //!
 //! The track and solver parameters of the sweep (KRV, …, f-extract-hz) stay in
 //! src/sweep/spec.rs and fmu/src/variables.rs: they are configuration fields
@@ -163,7 +163,7 @@ pub const SPEED: Parameter = row(
     Range::NonNegative,
     Some(70.0),
     (
-        "vehicle speed (km/h): the curve's with --from-curve; the wavelength v/f always",
+        "vehicle speed (km/h): the corrugation wavelength v/f (in a sweep with --from-curve also the curve's speed)",
         "Vehicle speed (enters only the corrugation wavelengths v/f)",
     ),
     Cost::Wavelength,
@@ -223,7 +223,7 @@ pub const TRACTION_ANGLE_HIGH: Parameter = row(
     Range::Closed(0.0, TRACTION_ANGLE_MAX_DEG),
     None,
     (
-        "traction angle of the high wheel (deg)",
+        "traction angle of the high wheel (deg), over --traction-angle-deg",
         "Traction angle α of the high wheel's saturated creep force (0 lateral, 90 longitudinal)",
     ),
     Cost::FrictionState,
@@ -238,7 +238,7 @@ pub const TRACTION_ANGLE_LOW: Parameter = row(
     Range::Closed(0.0, TRACTION_ANGLE_MAX_DEG),
     None,
     (
-        "traction angle of the low wheel (deg)",
+        "traction angle of the low wheel (deg), over --traction-angle-deg",
         "Traction angle α of the low wheel's saturated creep force (0 lateral, 90 longitudinal)",
     ),
     Cost::FrictionState,
@@ -282,7 +282,7 @@ pub const SATURATION_LOW: Parameter = row(
     Cost::FrictionState,
 );
 /// Normal force, high wheel.
-pub const NORMAL_FORCE_HIGH: Parameter = row("normal-force-high-n", "normal_force_high_n", Some("normalForceHigh"), "N_h", ("N", Some("N")), Range::Positive, None, ("normal force on the high wheel (N)", "Normal force on the high (outer) wheel (default: wheelset equilibrium at the Fig. 4 point)"), Cost::NormalForce);
+pub const NORMAL_FORCE_HIGH: Parameter = row("normal-force-high-n", "normal_force_high_n", Some("normalForceHigh"), "N_h", ("N", Some("N")), Range::Positive, None, ("normal force on the high wheel (N); give both or neither (absent: from the wheelset's equilibrium)", "Normal force on the high (outer) wheel (default: wheelset equilibrium at the Fig. 4 point)"), Cost::NormalForce);
 /// Normal force, low wheel.
 pub const NORMAL_FORCE_LOW: Parameter = row(
     "normal-force-low-n",
@@ -293,7 +293,7 @@ pub const NORMAL_FORCE_LOW: Parameter = row(
     Range::Positive,
     None,
     (
-        "normal force on the low wheel (N)",
+        "normal force on the low wheel (N); give both or neither (absent: from the wheelset's equilibrium)",
         "Normal force on the low (inner) wheel (default: wheelset equilibrium at the Fig. 4 point)",
     ),
     Cost::NormalForce,
@@ -308,15 +308,15 @@ pub const MU: Parameter = row(
     Range::NonNegative,
     None,
     (
-        "friction coefficient of the stability model",
+        "friction coefficient of the stability model (over the configuration's mu)",
         "Friction coefficient μ (tunable: takes effect at the next fmi2DoStep)",
     ),
     Cost::FrictionState,
 );
 /// Contact position on the high wheel.
-pub const WHEEL_POSITION_HIGH: Parameter = row("wheel-position-high-mm", "wheel_position_high_mm", Some("wheelPositionHigh"), "a_h", ("mm", Some("m")), Range::Closed(-WHEEL_POSITION_MAX_M * 1e3, WHEEL_POSITION_MAX_M * 1e3), None, ("the high wheel's contact on its profile (mm from the tread datum, toward the field side)", "The high wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)"), Cost::Contact);
+pub const WHEEL_POSITION_HIGH: Parameter = row("wheel-position-high-mm", "wheel_position_high_mm", Some("wheelPositionHigh"), "a_h", ("mm", Some("m")), Range::Closed(-WHEEL_POSITION_MAX_M * 1e3, WHEEL_POSITION_MAX_M * 1e3), None, ("the high wheel's contact on its profile (mm from the tread datum, toward the field side; absent: placed from both contact angles)", "The high wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)"), Cost::Contact);
 /// Contact position on the low wheel.
-pub const WHEEL_POSITION_LOW: Parameter = row("wheel-position-low-mm", "wheel_position_low_mm", Some("wheelPositionLow"), "a_l", ("mm", Some("m")), Range::Closed(-WHEEL_POSITION_MAX_M * 1e3, WHEEL_POSITION_MAX_M * 1e3), None, ("the low wheel's contact on its profile (mm from the tread datum)", "The low wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)"), Cost::Contact);
+pub const WHEEL_POSITION_LOW: Parameter = row("wheel-position-low-mm", "wheel_position_low_mm", Some("wheelPositionLow"), "a_l", ("mm", Some("m")), Range::Closed(-WHEEL_POSITION_MAX_M * 1e3, WHEEL_POSITION_MAX_M * 1e3), None, ("the low wheel's contact on its profile (mm from the tread datum; absent: placed from both contact angles)", "The low wheel's contact on its profile, from the tread datum toward the field side (used when contactPositionsGiven = 1)"), Cost::Contact);
 
 /// Every row.
 pub const PARAMETERS: &[Parameter] = &[
@@ -338,6 +338,50 @@ pub const PARAMETERS: &[Parameter] = &[
     WHEEL_POSITION_HIGH,
     WHEEL_POSITION_LOW,
 ];
+
+/// The rows of one wheel's inputs.
+#[derive(Debug, Clone, Copy)]
+pub struct WheelRows {
+    /// Contact angle δ.
+    pub contact_angle: &'static Parameter,
+    /// The wheel's own traction angle α (over [`TRACTION_ANGLE`]).
+    pub traction_angle: &'static Parameter,
+    /// Lateral creep sign.
+    pub lateral_creep_sign: &'static Parameter,
+    /// Longitudinal creep sign.
+    pub longitudinal_creep_sign: &'static Parameter,
+    /// Saturation.
+    pub saturation: &'static Parameter,
+    /// Normal force.
+    pub normal_force: &'static Parameter,
+    /// Contact position on the wheel profile.
+    pub wheel_position: &'static Parameter,
+}
+
+/// The rows of the `side` wheel.
+pub fn wheel_rows(side: crate::wheelset::Side) -> WheelRows {
+    use crate::wheelset::Side;
+    match side {
+        Side::High => WheelRows {
+            contact_angle: &CONTACT_ANGLE_HIGH,
+            traction_angle: &TRACTION_ANGLE_HIGH,
+            lateral_creep_sign: &LATERAL_CREEP_SIGN_HIGH,
+            longitudinal_creep_sign: &LONGITUDINAL_CREEP_SIGN_HIGH,
+            saturation: &SATURATION_HIGH,
+            normal_force: &NORMAL_FORCE_HIGH,
+            wheel_position: &WHEEL_POSITION_HIGH,
+        },
+        Side::Low => WheelRows {
+            contact_angle: &CONTACT_ANGLE_LOW,
+            traction_angle: &TRACTION_ANGLE_LOW,
+            lateral_creep_sign: &LATERAL_CREEP_SIGN_LOW,
+            longitudinal_creep_sign: &LONGITUDINAL_CREEP_SIGN_LOW,
+            saturation: &SATURATION_LOW,
+            normal_force: &NORMAL_FORCE_LOW,
+            wheel_position: &WHEEL_POSITION_LOW,
+        },
+    }
+}
 
 /// The row named `name` (command-line name).
 pub fn by_name(name: &str) -> Option<&'static Parameter> {
