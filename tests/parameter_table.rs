@@ -3,7 +3,10 @@
 //! docs/parameters.md (regenerated with `CORRUGATION_UPDATE_DOCS=1`). The FMU's inputs are
 //! checked against it in fmu/src/variables.rs.
 
+mod common;
+
 use clap::Args;
+use common::generated_section::check_generated_section;
 use corrugation::cli::stability::StabilityArgs;
 use corrugation::stability::parameters::{markdown_table, Range, PARAMETERS};
 use corrugation::sweep::spec::{Param, PARAMETERS as SWEEP_PARAMETERS};
@@ -75,18 +78,5 @@ fn sweep_parameters_are_the_tables() {
 #[test]
 fn docs_list_the_table() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/parameters.md");
-    let doc = std::fs::read_to_string(&path).unwrap();
-    let (begin, end) = ("<!-- parameters:begin -->\n", "<!-- parameters:end -->");
-    let start = doc.find(begin).expect("begin marker") + begin.len();
-    let stop = doc.find(end).expect("end marker");
-    let table = markdown_table();
-    if std::env::var_os("CORRUGATION_UPDATE_DOCS").is_some() {
-        std::fs::write(&path, format!("{}{table}{}", &doc[..start], &doc[stop..])).unwrap();
-        return;
-    }
-    assert_eq!(
-        &doc[start..stop],
-        table,
-        "docs/parameters.md is stale: run with CORRUGATION_UPDATE_DOCS=1"
-    );
+    check_generated_section(&path, "parameters", &markdown_table());
 }

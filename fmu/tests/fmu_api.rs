@@ -18,7 +18,7 @@ use std::ffi::{CStr, CString};
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use support::capi::{callbacks, LogLine, Recorder};
-use support::SMALL_CONFIG;
+use support::{check_generated_section, SMALL_CONFIG};
 
 use corrugation::stability::{
     OperatingPoint, PreparedAnalysis, ShareScope, Sign, StabilityConfig, StabilityReport,
@@ -777,20 +777,8 @@ fn instantiate_free_cycles_keep_memory_bounded() {
 #[test]
 fn docs_list_every_variable() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/fmu.md");
+    check_generated_section(&path, "variables", &variables_markdown());
     let doc = std::fs::read_to_string(&path).unwrap();
-    let (begin, end) = ("<!-- variables:begin -->\n", "<!-- variables:end -->");
-    let start = doc.find(begin).expect("begin marker") + begin.len();
-    let stop = doc.find(end).expect("end marker");
-    let table = variables_markdown();
-    if std::env::var_os("CORRUGATION_UPDATE_DOCS").is_some() {
-        std::fs::write(&path, format!("{}{table}{}", &doc[..start], &doc[stop..])).unwrap();
-        return;
-    }
-    assert_eq!(
-        &doc[start..stop],
-        table,
-        "docs/fmu.md is stale: run with CORRUGATION_UPDATE_DOCS=1"
-    );
     for v in variables() {
         assert!(doc.contains(&format!("`{}`", v.name)), "{}", v.name);
     }

@@ -5,6 +5,8 @@
 
 use corrugation::stability::StabilityConfig;
 
+pub mod generated_section;
+
 /// The small model's configuration file.
 pub const SMALL_CONFIG: &str = "\
 [track]

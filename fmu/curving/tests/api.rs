@@ -18,6 +18,7 @@ use support::capi::{
     check_bad_state_bytes, check_calls_out_of_order, check_instantiate_free_cycles,
     check_state_round_trip, Inst,
 };
+use support::check_generated_section;
 use support::host_state::check_host_state_round_trip;
 
 const OK: fmi2Status = fmi2Status::Ok;
@@ -392,22 +393,10 @@ fn state_round_trips_through_our_host_and_the_package_is_complete() {
 #[test]
 fn docs_list_every_variable() {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/fmu.md");
-    let doc = std::fs::read_to_string(&path).unwrap();
-    let (begin, end) = (
-        "<!-- curving-variables:begin -->\n",
-        "<!-- curving-variables:end -->",
-    );
-    let start = doc.find(begin).expect("begin marker") + begin.len();
-    let stop = doc.find(end).expect("end marker");
-    let table = corrugation_fmu_curving::variables_markdown();
-    if std::env::var_os("CORRUGATION_UPDATE_DOCS").is_some() {
-        std::fs::write(&path, format!("{}{table}{}", &doc[..start], &doc[stop..])).unwrap();
-        return;
-    }
-    assert_eq!(
-        &doc[start..stop],
-        table,
-        "docs/fmu.md is stale: run with CORRUGATION_UPDATE_DOCS=1"
+    check_generated_section(
+        &path,
+        "curving-variables",
+        &corrugation_fmu_curving::variables_markdown(),
     );
 }
 

@@ -12,7 +12,7 @@ use corrugation::fmi::package::CDYLIB_FILE_NAME;
 #[path = "../../../tests/common/mod.rs"]
 mod common;
 #[allow(unused_imports)]
-pub use common::SMALL_CONFIG;
+pub use common::{generated_section::check_generated_section, SMALL_CONFIG};
 
 pub mod capi;
 pub mod host_state;
