@@ -72,6 +72,22 @@ pub enum Error {
         #[source]
         source: Box<Error>,
     },
+    /// A value outside its parameter's domain, written as a sweep point writes it:
+    /// "{parameter}={value}: {requirement}" (`corrugation sweep radius-m=0` →
+    /// "radius-m=0: must be > 0").
+    #[error("{parameter}={value}: {requirement}")]
+    OutOfDomain {
+        /// The parameter's name as the user wrote it (a sweep parameter).
+        parameter: String,
+        /// The value given.
+        value: f64,
+        /// What it must be, as a phrase: "must be > 0", "must lie in 0–75".
+        requirement: String,
+    },
+    /// A broken invariant of the program itself (a panic caught around a solve, a row the
+    /// engine lost, a report that does not serialise): a bug to report, not the user's input.
+    #[error("{0}")]
+    Internal(String),
     /// A message not yet given a category (being migrated from `Result<_, String>`).
     #[error("{0}")]
     Message(String),
@@ -99,8 +115,36 @@ impl Error {
     pub fn is_input(&self) -> bool {
         matches!(
             self.root(),
-            Error::OutOfRange { .. } | Error::InvalidInput(_) | Error::Eigen(EigenError::Input(_))
+            Error::OutOfRange { .. }
+                | Error::OutOfDomain { .. }
+                | Error::InvalidInput(_)
+                | Error::Eigen(EigenError::Input(_))
         )
+    }
+
+    /// The parameter a range error names ([`Error::OutOfRange`], [`Error::OutOfDomain`]),
+    /// under any contexts.
+    pub fn parameter(&self) -> Option<&str> {
+        match self.root() {
+            Error::OutOfRange { parameter, .. } | Error::OutOfDomain { parameter, .. } => {
+                Some(parameter)
+            }
+            _ => None,
+        }
+    }
+
+    /// For `map_err`: an I/O error while doing `action` ("read", "write", …) on `path`
+    /// ([`Error::Io`]).
+    pub fn io(
+        action: &'static str,
+        path: impl Into<PathBuf>,
+    ) -> impl FnOnce(std::io::Error) -> Error {
+        let path = path.into();
+        move |source| Error::Io {
+            action,
+            path,
+            source,
+        }
     }
 }
 

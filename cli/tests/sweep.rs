@@ -99,9 +99,16 @@ fn bad_specifications_are_rejected_with_the_reason() {
         ("traction-angle-deg=0:120:30", "0–90"),
     ] {
         let error = parse_spec(text).expect_err(text);
+        assert!(error.is_input(), "{text}: {error:?}");
+        let error = error.to_string();
         assert!(error.contains(reason), "{text}: {error}");
     }
     let error = parse_specs(&["mu=0.3", "mu=0.4"]).unwrap_err();
+    assert!(
+        matches!(error, corrugation::Error::InvalidInput(_)),
+        "{error:?}"
+    );
+    let error = error.to_string();
     assert!(error.contains("given twice"), "{error}");
 }
 

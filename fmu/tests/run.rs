@@ -212,6 +212,13 @@ fn inputs_the_fmu_refuses_are_one_line_errors() {
     };
     let small = StabilityConfig::from_toml_str(SMALL_CONFIG).unwrap();
     let e = analyse_with_fmu(&request, &small, &op).unwrap_err();
+    // The FMU's refusal is the FMI host's error, with the FMU's path in front.
+    assert!(
+        matches!(e, corrugation::Error::Context { .. })
+            && matches!(e.root(), corrugation::Error::Fmi(_)),
+        "{e:?}"
+    );
+    let e = e.to_string();
     assert!(
         e.contains("contactAngleHigh = 80 must lie in [0, 75]"),
         "{e}"
@@ -221,6 +228,8 @@ fn inputs_the_fmu_refuses_are_one_line_errors() {
     op.high.contact_angle_rad = f64::to_radians(37.0);
     op.low.normal_force = corrugation::stability::NormalForce::Equilibrium;
     let e = analyse_with_fmu(&request, &small, &op).unwrap_err();
+    assert!(matches!(e, corrugation::Error::InvalidInput(_)), "{e:?}");
+    let e = e.to_string();
     assert!(e.contains("low wheel's normal force"), "{e}");
     // Host-side checks come first: a configuration the FMU would refuse at
     // fmi2ExitInitializationMode is refused by `run` before the FMU is opened.

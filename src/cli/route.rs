@@ -142,7 +142,7 @@ pub fn route_of(args: &RouteArgs) -> Result<Route, CliError> {
         mu,
         gauge_mm,
     };
-    Route::from_file(&args.file, config, defaults).map_err(CliError)
+    Ok(Route::from_file(&args.file, config, defaults)?)
 }
 
 /// The curves of a finished CSV run, ranked.
@@ -167,14 +167,14 @@ pub fn run(args: &RouteArgs) -> CliResult {
     if let Some(path) = &args.html {
         super::check_parent("--html", path)?;
     }
-    let summary = run_to_csv(&route, &args.out, jobs, true).map_err(CliError)?;
+    let summary = run_to_csv(&route, &args.out, jobs, true)?;
     let curves = curves_of(&summary);
     let failed = summary.failed;
     let ranked = by_risk(&curves);
     if let Some(path) = &args.html {
         let rows: Vec<RouteRowView> = ranked.iter().map(|c| row_view(c)).collect();
         let title = args.file.display().to_string();
-        let page = crate::report::route::page(&rows, &title).map_err(CliError)?;
+        let page = crate::report::route::page(&rows, &title)?;
         super::write_file(path, &page)?;
     }
     if args.json {

@@ -274,7 +274,7 @@ pub fn report_and_library(
             let mut progress = progress_on_stderr(Instant::now());
             let outcome = analyse_in_process(&config, &op, &mut progress);
             super::end_progress_line();
-            (Route::InProcess, outcome.map_err(CliError)?, None, false)
+            (Route::InProcess, outcome?, None, false)
         }
         Some((path, packaged)) => {
             if std::io::stderr().is_terminal() {
@@ -287,7 +287,7 @@ pub fn report_and_library(
                 fidelity: args.model.fidelity,
                 wheel: args.model.wheel.as_deref(),
             };
-            let (outcome, info) = analyse_with_fmu(&request, &config, &op).map_err(CliError)?;
+            let (outcome, info) = analyse_with_fmu(&request, &config, &op)?;
             (Route::Fmu, outcome, Some(info), *packaged)
         }
     };
@@ -377,7 +377,7 @@ pub fn run(args: &RunArgs) -> CliResult {
     let (report, library) = report_and_library(args, want_page)?;
     let json = to_json(&report)?;
     let page = match &library {
-        Some(l) => Some(run_page(&report, &l.prepared, &l.report).map_err(CliError)?),
+        Some(l) => Some(run_page(&report, &l.prepared, &l.report)?),
         None => None,
     };
     if let Some((path, page)) = args.html.as_ref().zip(page.as_ref()) {

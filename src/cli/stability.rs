@@ -168,7 +168,7 @@ pub fn run(args: &StabilityArgs) -> CliResult {
         }
     }
     if let Some(path) = &args.html {
-        let page = crate::report::stability_page(&prepared, &report).map_err(CliError)?;
+        let page = crate::report::stability_page(&prepared, &report)?;
         write_file(path, &page)?;
     }
     super::end_progress_line();

@@ -101,7 +101,7 @@ pub struct SweepArgs {
 
 /// Builds the sweep the arguments describe (all input checks, no solve).
 pub fn sweep_of(args: &SweepArgs) -> Result<Sweep, CliError> {
-    let specs = parse_specs(&args.parameters).map_err(CliError)?;
+    let specs = parse_specs(&args.parameters)?;
     let config = args.model.load(None)?;
     let mut sweep = Sweep::new(specs, config, args.from_curve);
     sweep.equilibrium_per_point = args.equilibrium_per_point;
@@ -113,7 +113,7 @@ pub fn sweep_of(args: &SweepArgs) -> Result<Sweep, CliError> {
         }
         sweep.vehicle = Vehicle::from_toml_file(path)?;
     }
-    sweep.validate().map_err(CliError)?;
+    sweep.validate()?;
     Ok(sweep)
 }
 
@@ -125,7 +125,7 @@ pub fn run(args: &SweepArgs) -> CliResult {
         Some(j) => j,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let summary = run_to_csv(&sweep, &args.out, jobs, true).map_err(CliError)?;
+    let summary = run_to_csv(&sweep, &args.out, jobs, true)?;
     if args.json {
         println!("{}", to_json(&summary)?);
     } else {

@@ -25,6 +25,8 @@ pub const PAGE_SCRIPT: &str = include_str!("page.js");
 /// The WebGL viewer of [`shape::ModeShape3d`].
 pub const VIEWER_SCRIPT: &str = include_str!("viewer.js");
 
+use crate::error::{Error, Result};
+
 /// `text` with `&`, `<`, `>` and `"` escaped for HTML text and attribute values.
 pub fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -34,9 +36,9 @@ pub fn escape(text: &str) -> String {
 }
 
 /// `value` as JSON that is safe inside a `<script>` element (no `</`, no U+2028/9).
-pub fn script_json<T: serde::Serialize>(value: &T) -> Result<String, String> {
-    let json =
-        serde_json::to_string(value).map_err(|e| format!("cannot serialise the page data: {e}"))?;
+pub fn script_json<T: serde::Serialize>(value: &T) -> Result<String> {
+    let json = serde_json::to_string(value)
+        .map_err(|e| Error::Internal(format!("cannot serialise the page data: {e}")))?;
     Ok(json
         .replace("</", "<\\/")
         .replace('\u{2028}', "\\u2028")
@@ -44,7 +46,7 @@ pub fn script_json<T: serde::Serialize>(value: &T) -> Result<String, String> {
 }
 
 /// The whole page: `title`, the `body` HTML, the `data` JSON and the scripts.
-pub fn page<T: serde::Serialize>(title: &str, body: &str, data: &T) -> Result<String, String> {
+pub fn page<T: serde::Serialize>(title: &str, body: &str, data: &T) -> Result<String> {
     let data = script_json(data)?;
     Ok(format!(
         "<!DOCTYPE html>\n<html lang=\"en\" data-ready=\"0\" data-errors=\"0\" data-webgl=\"none\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{}</title>\n<style>\n{STYLE}</style>\n<script>\n{PAGE_SCRIPT}</script>\n</head>\n<body>\n{body}\n<script type=\"application/json\" id=\"report-data\">{data}</script>\n<script>\n{VIEWER_SCRIPT}</script>\n<script>corrugationPage.start();</script>\n</body>\n</html>\n",

@@ -14,6 +14,7 @@ use serde::Serialize;
 
 use super::sections::{section, styled_table};
 use super::{escape, num, opt_num, page as html_page};
+use crate::error::Result;
 use crate::stability::plot::error_svg;
 
 /// One curve of a line as the route page shows it (plain data, filled by `route`).
@@ -93,7 +94,7 @@ struct RouteData<'a> {
 }
 
 /// The route page of `rows` under `title` (the line's name or file).
-pub fn page(rows: &[RouteRowView], title: &str) -> Result<String, String> {
+pub fn page(rows: &[RouteRowView], title: &str) -> Result<String> {
     let ranked = ranked(rows);
     let largest = rows
         .iter()

@@ -14,6 +14,7 @@ use super::profiles::{profiles_svg, ContactMark};
 use super::sections::{self, section, ScatterPoint};
 use super::shape::{mode_shape_3d, ModeShape3d};
 use super::{escape, num, page};
+use crate::error::Result;
 use crate::run::{verdict, Route, RunReport, StabilityOutcome, Verdict};
 use crate::stability::{PreparedAnalysis, StabilityReport};
 
@@ -114,7 +115,7 @@ fn finish(
     summary: (usize, usize, f64, f64),
     points: Vec<ScatterPoint>,
     shape: Option<ModeShape3d>,
-) -> Result<String, String> {
+) -> Result<String> {
     let data = PageData {
         kind,
         n_unstable: summary.0,
@@ -133,10 +134,7 @@ fn finish(
 
 /// The page of `corrugation stability --html`: `report` from `prepared` (with its mode
 /// shapes: the CLI's [`crate::stability::ShareScope::AllModes`]).
-pub fn stability_page(
-    prepared: &PreparedAnalysis,
-    report: &StabilityReport,
-) -> Result<String, String> {
+pub fn stability_page(prepared: &PreparedAnalysis, report: &StabilityReport) -> Result<String> {
     let outcome = StabilityOutcome::from_report(report.clone());
     let v: Verdict = verdict(&outcome.verdict_input(report.operating_point.speed_mps));
     let mut head = sections::verdict_box(
@@ -186,7 +184,7 @@ pub fn run_page(
     run: &RunReport,
     prepared: &PreparedAnalysis,
     library: &StabilityReport,
-) -> Result<String, String> {
+) -> Result<String> {
     let s = &run.stability;
     let mut head = sections::verdict_box(
         &run.verdict,

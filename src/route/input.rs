@@ -11,6 +11,13 @@ use std::path::{Path, PathBuf};
 
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 
+use crate::error::{Error, Result, ResultExt};
+
+/// A malformed line file or row ([`Error::InvalidInput`]).
+fn invalid(message: String) -> Error {
+    Error::InvalidInput(message)
+}
+
 /// Every column a line file may have, in the order of the output's key columns.
 pub const INPUT_COLUMNS: [&str; 9] = [
     "name",
@@ -75,14 +82,13 @@ pub struct RowInput {
 }
 
 /// Reads the line file `path`: its rows as written.
-pub fn read_line_file(path: &Path) -> Result<Vec<RawRow>, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    parse_line_file(&text).map_err(|e| format!("{}: {e}", path.display()))
+pub fn read_line_file(path: &Path) -> Result<Vec<RawRow>> {
+    let text = std::fs::read_to_string(path).map_err(Error::io("read", path))?;
+    parse_line_file(&text).context(path.display().to_string())
 }
 
 /// Parses the text of a line file (see the module documentation).
-pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>, String> {
+pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(false)
@@ -90,7 +96,7 @@ pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>, String> {
         .from_reader(text.as_bytes());
     let header = reader
         .headers()
-        .map_err(|e| format!("cannot read the header: {e}"))?
+        .map_err(|e| invalid(format!("cannot read the header: {e}")))?
         .clone();
     let mut column_of = vec![None; INPUT_COLUMNS.len()];
     for (i, name) in header.iter().enumerate() {
@@ -98,13 +104,13 @@ pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>, String> {
             .iter()
             .position(|c| *c == name)
             .ok_or_else(|| {
-                format!(
+                invalid(format!(
                     "unknown column '{name}' (columns: {})",
                     INPUT_COLUMNS.join(", ")
-                )
+                ))
             })?;
         if column_of[k].replace(i).is_some() {
-            return Err(format!("column '{name}' appears twice"));
+            return Err(invalid(format!("column '{name}' appears twice")));
         }
     }
     for required in REQUIRED_COLUMNS {
@@ -113,15 +119,15 @@ pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>, String> {
             .position(|c| *c == required)
             .expect("known");
         if column_of[k].is_none() {
-            return Err(format!(
+            return Err(invalid(format!(
                 "the required column '{required}' is missing (required: {})",
                 REQUIRED_COLUMNS.join(", ")
-            ));
+            )));
         }
     }
     let mut rows = Vec::new();
     for (k, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| format!("row {}: {e}", k + 1))?;
+        let record = record.map_err(|e| invalid(format!("row {}: {e}", k + 1)))?;
         let cells = column_of
             .iter()
             // One output line per row: line breaks inside a quoted cell become spaces.
@@ -133,26 +139,28 @@ pub fn parse_line_file(text: &str) -> Result<Vec<RawRow>, String> {
             .collect();
         rows.push(RawRow { row: k + 1, cells });
         if rows.len() > MAX_ROWS {
-            return Err(format!("more than {MAX_ROWS} rows"));
+            return Err(Error::ResourceLimit(format!("more than {MAX_ROWS} rows")));
         }
     }
     if rows.is_empty() {
-        return Err("the file has no curves (a header and one row per curve)".into());
+        return Err(invalid(
+            "the file has no curves (a header and one row per curve)".into(),
+        ));
     }
     Ok(rows)
 }
 
 /// A number cell of `row` (`None` when empty).
-fn number(row: &RawRow, name: &str) -> Result<Option<f64>, String> {
+fn number(row: &RawRow, name: &str) -> Result<Option<f64>> {
     let cell = row.cell(name);
     if cell.is_empty() {
         return Ok(None);
     }
     let v: f64 = cell
         .parse()
-        .map_err(|_| format!("{name} '{cell}' is not a number"))?;
+        .map_err(|_| invalid(format!("{name} '{cell}' is not a number")))?;
     if !v.is_finite() {
-        return Err(format!("{name} '{cell}' is not a finite number"));
+        return Err(invalid(format!("{name} '{cell}' is not a finite number")));
     }
     Ok(Some(v))
 }
@@ -167,26 +175,26 @@ fn file_cell(cell: &str, builtin: &str, base: &Path) -> String {
 }
 
 /// Resolves a row's inputs (files relative to `base`): the row's error, never a panic.
-pub fn resolve_row(row: &RawRow, defaults: &RowDefaults, base: &Path) -> Result<RowInput, String> {
+pub fn resolve_row(row: &RawRow, defaults: &RowDefaults, base: &Path) -> Result<RowInput> {
     if row.cell("name").is_empty() {
-        return Err("the name is empty".into());
+        return Err(invalid("the name is empty".into()));
     }
-    let need = |name: &str| -> Result<f64, String> {
-        number(row, name)?.ok_or_else(|| format!("{name} is empty"))
+    let need = |name: &str| -> Result<f64> {
+        number(row, name)?.ok_or_else(|| invalid(format!("{name} is empty")))
     };
     let radius_m = need("radius_m")?;
     if radius_m <= 0.0 {
-        return Err(format!("radius_m {radius_m} must be positive"));
+        return Err(invalid(format!("radius_m {radius_m} must be positive")));
     }
     let cant_mm = need("cant_mm")?;
     let speed_kmh = need("speed_kmh")?;
     if speed_kmh <= 0.0 {
-        return Err(format!("speed_kmh {speed_kmh} must be positive"));
+        return Err(invalid(format!("speed_kmh {speed_kmh} must be positive")));
     }
     let gauge_mm = number(row, "gauge_mm")?.unwrap_or(defaults.gauge_mm);
     let mut vehicle = match row.cell("vehicle") {
         "" => defaults.vehicle.clone(),
-        file => Vehicle::from_toml_file(&base.join(file)).map_err(|e| e.to_string())?,
+        file => Vehicle::from_toml_file(&base.join(file))?,
     };
     let mu = match number(row, "mu")? {
         Some(mu) => mu,
@@ -199,11 +207,9 @@ pub fn resolve_row(row: &RawRow, defaults: &RowDefaults, base: &Path) -> Result<
     if !row.cell("rail_profile").is_empty() {
         vehicle.contact.rail_profile = file_cell(row.cell("rail_profile"), "CHN60", base);
     }
-    vehicle.validate().map_err(|e| e.to_string())?;
-    corrugation_vehicle::wheel_profile(&vehicle.contact.wheel_profile)
-        .map_err(|e| format!("wheel_profile: {e}"))?;
-    corrugation_vehicle::rail_profile(&vehicle.contact.rail_profile)
-        .map_err(|e| format!("rail_profile: {e}"))?;
+    vehicle.validate()?;
+    corrugation_vehicle::wheel_profile(&vehicle.contact.wheel_profile).context("wheel_profile")?;
+    corrugation_vehicle::rail_profile(&vehicle.contact.rail_profile).context("rail_profile")?;
     let curve = Curve {
         radius_m,
         speed_mps: speed_kmh / 3.6,
@@ -211,7 +217,7 @@ pub fn resolve_row(row: &RawRow, defaults: &RowDefaults, base: &Path) -> Result<
         gauge_m: gauge_mm * 1e-3,
         ..Curve::paper()
     };
-    curve.validate().map_err(|e| e.to_string())?;
+    curve.validate()?;
     Ok(RowInput { curve, vehicle, mu })
 }
 
@@ -278,7 +284,7 @@ mod tests {
             ),
             ("name,radius_m,cant_mm,speed_kmh\n", "no curves"),
         ] {
-            let e = parse_line_file(text).unwrap_err();
+            let e = parse_line_file(text).unwrap_err().to_string();
             assert!(e.contains(want), "{text:?}: {e}");
         }
         let rows = parse_line_file(
@@ -288,7 +294,7 @@ mod tests {
         let base = Path::new("/nonexistent");
         let errors: Vec<String> = rows
             .iter()
-            .map(|r| resolve_row(r, &defaults(), base).unwrap_err())
+            .map(|r| resolve_row(r, &defaults(), base).unwrap_err().to_string())
             .collect();
         assert!(
             errors[0].contains("radius_m -5 must be positive"),

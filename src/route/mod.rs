@@ -20,6 +20,9 @@ pub mod result;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
+use std::sync::Arc;
+
+use crate::error::{Error, Result, ResultExt};
 
 use crate::run::{verdict, StabilityOutcome};
 use crate::stability::{OperatingPoint, StabilityConfig, StabilityReport};
@@ -39,8 +42,8 @@ pub struct Route {
     pub file: PathBuf,
     /// Its rows as written.
     pub rows: Vec<RawRow>,
-    /// Each row's resolved inputs, or why it has none.
-    pub inputs: Vec<Result<RowInput, String>>,
+    /// Each row's resolved inputs, or why it has none (shared with the row's planned point).
+    pub inputs: Vec<Result<RowInput, Arc<Error>>>,
     /// The base stability configuration (μ and the contact profiles are set per row).
     pub config: StabilityConfig,
     /// The defaults of empty cells.
@@ -58,16 +61,12 @@ struct Resolved {
 impl Route {
     /// Reads the line file and resolves every row's inputs (no solve). A row's bad value is
     /// that row's error; a bad file is the error.
-    pub fn from_file(
-        file: &Path,
-        config: StabilityConfig,
-        defaults: RowDefaults,
-    ) -> Result<Route, String> {
+    pub fn from_file(file: &Path, config: StabilityConfig, defaults: RowDefaults) -> Result<Route> {
         let rows = input::read_line_file(file)?;
         let base = file.parent().unwrap_or(Path::new(""));
         let inputs = rows
             .iter()
-            .map(|r| input::resolve_row(r, &defaults, base))
+            .map(|r| input::resolve_row(r, &defaults, base).map_err(Arc::new))
             .collect();
         Ok(Route {
             file: file.to_path_buf(),
@@ -81,7 +80,7 @@ impl Route {
     /// The stability configuration of a row: the base one with the row's μ and the vehicle's
     /// contact profiles (a base configuration naming other profiles than the defaults and the
     /// vehicle's is the row's error: the contacts must sit on the profiles the curving used).
-    fn config_of(&self, input: &RowInput) -> Result<StabilityConfig, String> {
+    fn config_of(&self, input: &RowInput) -> Result<StabilityConfig> {
         let mut c = self.config.clone();
         let defaults = StabilityConfig::default();
         for (key, own, default, vehicles) in [
@@ -99,9 +98,9 @@ impl Route {
             ),
         ] {
             if own != default && own != vehicles {
-                return Err(format!(
+                return Err(Error::InvalidInput(format!(
                     "the stability configuration's {key} {own:?} differs from the row's {vehicles:?}"
-                ));
+                )));
             }
             own.clone_from(vehicles);
         }
@@ -111,14 +110,22 @@ impl Route {
     }
 
     /// Curving and operating point of row `index`.
-    fn resolve(&self, index: usize) -> Result<Resolved, String> {
-        let input = self.inputs[index].as_ref().map_err(Clone::clone)?;
+    fn resolve(&self, index: usize) -> Result<Resolved, Arc<Error>> {
+        match &self.inputs[index] {
+            Ok(input) => self.resolve_input(input).map_err(Arc::new),
+            Err(e) => Err(Arc::clone(e)),
+        }
+    }
+
+    /// Curving and operating point of a row's inputs.
+    fn resolve_input(&self, input: &RowInput) -> Result<Resolved> {
         let config = self.config_of(input)?;
-        let solver = corrugation_vehicle::curving_solver(&input.vehicle, &input.curve)
-            .map_err(|e| format!("curving: {e}"))?;
+        let solver =
+            corrugation_vehicle::curving_solver(&input.vehicle, &input.curve).context("curving")?;
         let (op, report) =
             crate::stability::curving_point::operating_point_on(&solver, &input.curve, config.mu)?;
-        let curving = LeadingCurving::of(&report).ok_or("the curving report has no wheelsets")?;
+        let curving = LeadingCurving::of(&report)
+            .ok_or_else(|| Error::Internal("the curving report has no wheelsets".into()))?;
         Ok(Resolved {
             config,
             op,
@@ -207,7 +214,7 @@ impl CsvStudy for Route {
             .zip(&self.inputs)
             .map(|(r, i)| match i {
                 Ok(i) => serde_json::json!({"row": r, "input": i}),
-                Err(e) => serde_json::json!({"row": r, "error": e}),
+                Err(e) => serde_json::json!({"row": r, "error": e.to_string()}),
             })
             .collect();
         let value = serde_json::json!({
@@ -224,8 +231,9 @@ impl CsvStudy for Route {
         format!("row {} ({})", r.row, r.cell("name"))
     }
 
-    fn validate(&self) -> Result<(), String> {
-        self.config.validate()
+    fn validate(&self) -> Result<()> {
+        self.config.validate()?;
+        Ok(())
     }
 
     fn execute(
@@ -233,9 +241,9 @@ impl CsvStudy for Route {
         done: &[bool],
         planned: &mut dyn FnMut(usize),
         on_row: &(dyn Fn(usize, Vec<String>) + Sync),
-    ) -> Result<ExecutionStats, String> {
+    ) -> Result<ExecutionStats> {
         let n = self.rows.len();
-        let resolved: Vec<Option<Result<Resolved, String>>> = (0..n)
+        let resolved: Vec<Option<Result<Resolved, Arc<Error>>>> = (0..n)
             .into_par_iter()
             .map(|i| (!done[i]).then(|| self.resolve(i)))
             .collect();
@@ -263,13 +271,19 @@ impl CsvStudy for Route {
                 }
                 Some(Err(e)) => {
                     curving.push(None);
-                    (PlannedPoint { op: Err(e.clone()) }, Vec::new(), None)
+                    (
+                        PlannedPoint {
+                            op: Err(Arc::clone(e)),
+                        },
+                        Vec::new(),
+                        None,
+                    )
                 }
                 None => {
                     curving.push(None);
                     (
                         PlannedPoint {
-                            op: Err("done".into()),
+                            op: Err(Arc::new(Error::Internal("done".into()))),
                         },
                         Vec::new(),
                         None,

@@ -20,6 +20,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::eigen::Progress;
+use crate::error::{Error, Result, ResultExt};
 use crate::fmi::{Fmu, InstantiateOptions, Status};
 use crate::stability::analysis::SolveSummary;
 use crate::stability::contact::WheelContact;
@@ -164,7 +165,7 @@ pub fn analyse_in_process(
     config: &StabilityConfig,
     op: &OperatingPoint,
     progress: &mut dyn FnMut(Progress),
-) -> Result<StabilityOutcome, String> {
+) -> Result<StabilityOutcome> {
     let prepared = PreparedAnalysis::new(config, op, progress)?;
     let report = prepared.analyse(op)?;
     Ok(StabilityOutcome::from_report(report))
@@ -212,9 +213,9 @@ pub fn analyse_with_fmu(
     request: &FmuRequest,
     config: &StabilityConfig,
     op: &OperatingPoint,
-) -> Result<(StabilityOutcome, FmuInfo), String> {
-    let fmu_error = |e: crate::fmi::FmiError| format!("FMU {}: {e}", request.fmu.display());
-    let fmu = Fmu::open(request.fmu).map_err(fmu_error)?;
+) -> Result<(StabilityOutcome, FmuInfo)> {
+    let at = || format!("FMU {}", request.fmu.display());
+    let fmu = Fmu::open(request.fmu).with_context(at)?;
     let description = fmu.model_description();
     let mode_slots = (1..)
         .take_while(|k| {
@@ -231,8 +232,9 @@ pub fn analyse_with_fmu(
         mode_slots,
     };
     let normal = |n: NormalForce, side: &str| {
-        n.given()
-            .ok_or_else(|| format!("the FMU needs the {side} wheel's normal force"))
+        n.given().ok_or_else(|| {
+            Error::InvalidInput(format!("the FMU needs the {side} wheel's normal force"))
+        })
     };
     let inputs = [
         (fmu_name(&parameters::SPEED), op.speed_mps),
@@ -289,7 +291,7 @@ pub fn analyse_with_fmu(
     };
     let mut instance = fmu
         .instantiate_with("corrugation run", options)
-        .map_err(fmu_error)?;
+        .with_context(at)?;
     let mut outcome = (|| -> crate::fmi::Result<StabilityOutcome> {
         instance.setup_experiment(None, 0.0, None)?;
         if let Some(path) = request.config_file {
@@ -401,7 +403,7 @@ pub fn analyse_with_fmu(
             warnings,
         })
     })()
-    .map_err(fmu_error)?;
+    .with_context(at)?;
     let fmu_warnings: Vec<String> = instance
         .log()
         .into_iter()
@@ -409,7 +411,7 @@ pub fn analyse_with_fmu(
         .map(|r| format!("FMU: {}", r.message))
         .collect();
     outcome.warnings.splice(0..0, fmu_warnings);
-    instance.terminate().map_err(fmu_error)?;
+    instance.terminate().with_context(at)?;
     Ok((outcome, info))
 }
 

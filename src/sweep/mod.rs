@@ -32,10 +32,12 @@ pub mod plan;
 pub mod spec;
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use rayon::prelude::*;
 
+use crate::error::{Error, Result, ResultExt};
 use crate::stability::curving_point::curve_operating_point;
 use crate::stability::operating_point::degrees;
 use crate::stability::{
@@ -309,16 +311,19 @@ impl Sweep {
     /// Checks the sweep as a whole and every point's inputs (bad input, before any solve):
     /// curve parameters need `from_curve`, each point's configuration and curve or operating
     /// point must be valid.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         for s in &self.params {
             if matches!(s.param.info().role, Role::Curve) && !self.from_curve {
-                return Err(format!(
+                return Err(Error::InvalidInput(format!(
                     "{} is a curve parameter: add --from-curve to take the operating point from the curving solver",
                     s.param.name()
-                ));
+                )));
             }
             if s.values.is_empty() {
-                return Err(format!("{} has no values", s.param.name()));
+                return Err(Error::InvalidInput(format!(
+                    "{} has no values",
+                    s.param.name()
+                )));
             }
             for &v in &s.values {
                 s.param.check(v)?;
@@ -329,22 +334,21 @@ impl Sweep {
             .iter()
             .try_fold(1usize, |n, s| n.checked_mul(s.values.len()))
             .filter(|&n| n <= MAX_POINTS)
-            .ok_or_else(|| format!("the sweep has more than {MAX_POINTS} points"))?;
+            .ok_or_else(|| {
+                Error::ResourceLimit(format!("the sweep has more than {MAX_POINTS} points"))
+            })?;
         self.config.validate()?;
-        self.vehicle.validate().map_err(|e| e.to_string())?;
+        self.vehicle.validate()?;
         for index in 0..n {
             let values = self.point_values(index);
-            let at = || self.describe(&values);
-            self.config_for(&values)
-                .validate()
-                .map_err(|e| format!("at {}: {e}", at()))?;
+            let at = || format!("at {}", self.describe(&values));
+            self.config_for(&values).validate().with_context(at)?;
             if self.from_curve {
                 let (curve, _) = self.curve_for(&values);
-                curve.validate().map_err(|e| format!("at {}: {e}", at()))?;
+                curve.validate().with_context(at)?;
             } else {
-                self.overridden(self.base_op, &values)
-                    .and_then(|op| op.validate())
-                    .map_err(|e| format!("at {}: {e}", at()))?;
+                let op = self.overridden(self.base_op, &values).with_context(at)?;
+                op.validate().with_context(at)?;
             }
         }
         Ok(())
@@ -407,11 +411,7 @@ impl Sweep {
     /// units (deg, km/h, ±1), the traction angles by [`OperatingPoint::set_traction_angles`]
     /// (the both-wheel angle, then a wheel's own over it). Checked by the caller
     /// ([`OperatingPoint::validate`]).
-    pub fn overridden(
-        &self,
-        mut op: OperatingPoint,
-        values: &[f64],
-    ) -> Result<OperatingPoint, String> {
+    pub fn overridden(&self, mut op: OperatingPoint, values: &[f64]) -> Result<OperatingPoint> {
         op.mu = self.config_for(values).mu;
         let mut traction: [Option<f64>; 3] = [None; 3];
         for (spec, &v) in self.params.iter().zip(values) {
@@ -441,7 +441,7 @@ impl Sweep {
 
     /// Resolves every point (curving in parallel in the current rayon pool) and groups the
     /// points by model.
-    pub fn plan(&self) -> Result<SweepPlan<'_>, String> {
+    pub fn plan(&self) -> Result<SweepPlan<'_>> {
         self.validate()?;
         let n = self.len();
         let curving: HashMap<[u64; 4], CurvingResult> = if self.from_curve {
@@ -461,13 +461,14 @@ impl Sweep {
                     let mut vehicle = self.vehicle.clone();
                     vehicle.contact.mu = f64::from_bits(key[3]);
                     // μ of the stability model is the point's, set by `overridden`.
-                    let result =
-                        curve_operating_point(&vehicle, &curve, 0.0).and_then(|(op, r)| {
-                            let leading = LeadingCurving::of(&r)
-                                .ok_or("the curving report has no wheelsets")?;
-                            Ok((op, leading))
-                        });
-                    (key, result)
+                    let result = (|| -> Result<(OperatingPoint, LeadingCurving)> {
+                        let (op, r) = curve_operating_point(&vehicle, &curve, 0.0)?;
+                        let leading = LeadingCurving::of(&r).ok_or_else(|| {
+                            Error::Internal("the curving report has no wheelsets".into())
+                        })?;
+                        Ok((op, leading))
+                    })();
+                    (key, result.map_err(Arc::new))
                 })
                 .collect()
         } else {
@@ -479,11 +480,17 @@ impl Sweep {
             let values = self.point_values(index);
             let (op, state) = if self.from_curve {
                 match &curving[&curve_key(self.curve_for(&values))] {
-                    Ok((op, state)) => (self.overridden(*op, &values), Some(*state)),
+                    Ok((op, state)) => (
+                        self.overridden(*op, &values).map_err(Arc::new),
+                        Some(*state),
+                    ),
                     Err(e) => (Err(e.clone()), None),
                 }
             } else {
-                (self.overridden(self.base_op, &values), None)
+                (
+                    self.overridden(self.base_op, &values).map_err(Arc::new),
+                    None,
+                )
             };
             if self.from_curve {
                 states.push(state);
@@ -519,7 +526,8 @@ impl Sweep {
 
 /// The leading wheelset's operating point and curving summary of one curve, or why the
 /// curving failed.
-type CurvingResult = Result<(OperatingPoint, LeadingCurving), String>;
+/// (An error shared by every point on the curve.)
+type CurvingResult = Result<(OperatingPoint, LeadingCurving), Arc<Error>>;
 
 fn curve_key((curve, mu): (Curve, f64)) -> [u64; 4] {
     [curve.radius_m, curve.speed_mps, curve.cant_m, mu].map(f64::to_bits)

@@ -30,6 +30,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::{fmt_value, ExecutionStats, PointOutcome, Sweep};
+use crate::error::{Error, Result};
 
 /// A study whose rows [`run_to_csv`] writes: rows identified by their leading key columns,
 /// computed in any order, written in row order at the end.
@@ -52,7 +53,7 @@ pub trait CsvStudy: Sync {
     /// Row `index` in words, for the summary.
     fn describe_row(&self, index: usize) -> String;
     /// Checks the study before anything is written.
-    fn validate(&self) -> Result<(), String>;
+    fn validate(&self) -> Result<()>;
     /// Resolves and analyses the rows not `done` in the current rayon pool: `planned` hears the
     /// number of models to build before the first analysis, `on_row` each row's index and
     /// full CSV fields as it finishes, from any thread.
@@ -61,7 +62,7 @@ pub trait CsvStudy: Sync {
         done: &[bool],
         planned: &mut dyn FnMut(usize),
         on_row: &(dyn Fn(usize, Vec<String>) + Sync),
-    ) -> Result<ExecutionStats, String>;
+    ) -> Result<ExecutionStats>;
 }
 
 impl CsvStudy for Sweep {
@@ -92,7 +93,7 @@ impl CsvStudy for Sweep {
     fn describe_row(&self, index: usize) -> String {
         self.describe(&self.point_values(index))
     }
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<()> {
         Sweep::validate(self)
     }
     fn execute(
@@ -100,7 +101,7 @@ impl CsvStudy for Sweep {
         done: &[bool],
         planned: &mut dyn FnMut(usize),
         on_row: &(dyn Fn(usize, Vec<String>) + Sync),
-    ) -> Result<ExecutionStats, String> {
+    ) -> Result<ExecutionStats> {
         let plan = self.plan()?;
         planned(plan.builds_needed(done));
         let row = |outcome: &PointOutcome, _: Option<&crate::stability::StabilityReport>| {
@@ -185,39 +186,37 @@ pub fn lock_path(out: &Path) -> PathBuf {
 /// Takes the exclusive lock of `out` for as long as the returned file lives (an advisory
 /// `flock` on [`lock_path`], released by the kernel when the process ends, however it ends).
 /// The lock is on a file of its own because the CSV itself is replaced by a rename.
-fn lock_output(out: &Path, kind: &str) -> Result<std::fs::File, String> {
+fn lock_output(out: &Path, kind: &str) -> Result<std::fs::File> {
     let path = lock_path(out);
     let file = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
         .write(true)
         .open(&path)
-        .map_err(|e| format!("cannot create the lock file {}: {e}", path.display()))?;
+        .map_err(Error::io("create the lock file", &path))?;
     match file.try_lock() {
         Ok(()) => Ok(file),
-        Err(std::fs::TryLockError::WouldBlock) => Err(format!(
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::InvalidInput(format!(
             "{} is being written by another {kind} (it holds {}): wait for it to finish, or use another --out",
             out.display(),
             path.display()
-        )),
-        Err(std::fs::TryLockError::Error(e)) => {
-            Err(format!("cannot lock {}: {e}", path.display()))
-        }
+        ))),
+        Err(std::fs::TryLockError::Error(e)) => Err(Error::io("lock", path)(e)),
     }
 }
 
 /// Writes `text` to `path` through a temporary file unique to this process and call, renamed
 /// into place.
-fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+fn write_atomically(path: &Path, text: &str) -> Result<()> {
     static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let count = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let mut tmp = path.as_os_str().to_os_string();
     tmp.push(format!(".{}.{count}.tmp", std::process::id()));
     let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    std::fs::write(&tmp, text).map_err(Error::io("write", &tmp))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        format!("cannot write {}: {e}", path.display())
+        Error::io("write", path)(e)
     })
 }
 
@@ -227,19 +226,19 @@ fn existing_rows<S: CsvStudy>(
     out: &Path,
     header_line: &str,
     threads: &mut Option<usize>,
-) -> Result<Vec<Option<String>>, String> {
+) -> Result<Vec<Option<String>>> {
     let n = sweep.rows();
     let kind = sweep.kind();
     let mut rows = vec![None; n];
     let text = match std::fs::read(out) {
         Ok(bytes) => String::from_utf8(bytes).map_err(|_| {
-            format!(
+            Error::InvalidInput(format!(
                 "{} exists and is not a {kind} CSV (not UTF-8): use another --out or delete it",
                 out.display()
-            )
+            ))
         })?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(rows),
-        Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
+        Err(e) => return Err(Error::io("read", out)(e)),
     };
     if text.is_empty() {
         return Ok(rows);
@@ -255,22 +254,22 @@ fn existing_rows<S: CsvStudy>(
         None if header_line.starts_with(&text) => return Ok(rows),
         _ => {
             let found = text.lines().next().unwrap_or("");
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "{} exists with another header ('{}…'): it holds a different {kind}; use another --out or delete it",
                 out.display(),
                 found.chars().take(60).collect::<String>()
-            ));
+            )));
         }
     }
     let fingerprint = fingerprint_path(out, kind);
     let has_rows = complete.len() > header_line.len();
     if has_rows {
         let saved = std::fs::read_to_string(&fingerprint).map_err(|_| {
-            format!(
+            Error::InvalidInput(format!(
                 "{} holds rows but its fingerprint {} is missing: nothing says which {kind} wrote them, so they are not resumed; delete the CSV or use another --out",
                 out.display(),
                 fingerprint.display()
-            )
+            ))
         })?;
         {
             let mut saved: serde_json::Value =
@@ -283,11 +282,11 @@ fn existing_rows<S: CsvStudy>(
             let expected: serde_json::Value =
                 serde_json::from_str(&sweep.fingerprint()).expect("fingerprints are JSON");
             if saved != expected {
-                return Err(format!(
+                return Err(Error::InvalidInput(format!(
                     "{} was written by a different {kind} (rows, parameter values, configuration or vehicle differ from {}): use another --out or delete both files",
                     out.display(),
                     fingerprint.display()
-                ));
+                )));
             }
         }
     }
@@ -309,11 +308,11 @@ fn existing_rows<S: CsvStudy>(
                 }
             }
             None => {
-                return Err(format!(
+                return Err(Error::InvalidInput(format!(
                     "{} holds a row ({}) that is not a point of this {kind}: use another --out or delete it",
                     out.display(),
                     fields[..inputs].join(",")
-                ))
+                )))
             }
         }
     }
@@ -334,7 +333,7 @@ struct Writer {
     file: std::fs::File,
     rows: Vec<Option<String>>,
     computed: usize,
-    error: Option<String>,
+    error: Option<Error>,
     last_report: Instant,
 }
 
@@ -345,11 +344,11 @@ pub fn run_to_csv<S: CsvStudy>(
     out: &Path,
     jobs: usize,
     progress: bool,
-) -> Result<CsvSummary, String> {
+) -> Result<CsvSummary> {
     let started = Instant::now();
     sweep.validate()?;
     if jobs == 0 {
-        return Err("--jobs must be at least 1".into());
+        return Err(Error::InvalidInput("--jobs must be at least 1".into()));
     }
     let _lock = lock_output(out, sweep.kind())?;
     let header = sweep.header();
@@ -374,15 +373,15 @@ pub fn run_to_csv<S: CsvStudy>(
         &fingerprint,
         serde_json::to_string_pretty(&stamp).expect("JSON") + "\n",
     )
-    .map_err(|e| format!("cannot write {}: {e}", fingerprint.display()))?;
+    .map_err(Error::io("write", &fingerprint))?;
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(out)
-        .map_err(|e| format!("cannot open {}: {e}", out.display()))?;
+        .map_err(Error::io("open", out))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| format!("cannot start {jobs} threads: {e}"))?;
+        .map_err(|e| Error::ResourceLimit(format!("cannot start {jobs} threads: {e}")))?;
     let terminal = std::io::stderr().is_terminal();
     let todo = n - resumed;
     let writer = Mutex::new(Writer {
@@ -392,7 +391,7 @@ pub fn run_to_csv<S: CsvStudy>(
         error: None,
         last_report: Instant::now(),
     });
-    let stats = pool.install(|| -> Result<ExecutionStats, String> {
+    let stats = pool.install(|| -> Result<ExecutionStats> {
         if let (Some(before), true) = (threads_before, resumed > 0 && todo > 0) {
             if before != jobs && progress {
                 eprintln!("{kind}: warning: resuming with {jobs} thread(s) a file started with {before}: the parallel linear algebra splits its sums by the thread count, so the new rows may differ from an uninterrupted run in the last digits (use --jobs {before} for identical bytes)");
@@ -416,7 +415,7 @@ pub fn run_to_csv<S: CsvStudy>(
                     .write_all(line.as_bytes())
                     .and_then(|_| w.file.flush())
                 {
-                    w.error = Some(format!("cannot write {}: {e}", out.display()));
+                    w.error = Some(Error::io("write", out)(e));
                 }
             }
             w.rows[index] = Some(line);
@@ -459,9 +458,11 @@ pub fn run_to_csv<S: CsvStudy>(
     let (mut failed, mut unstable, mut least): (usize, usize, Option<(f64, usize)>) = (0, 0, None);
     let mut all_fields = Vec::with_capacity(n);
     for (i, row) in w.rows.iter().enumerate() {
-        let row = row
-            .as_ref()
-            .ok_or_else(|| format!("internal error: point {i} of the {kind} has no row"))?;
+        let row = row.as_ref().ok_or_else(|| {
+            Error::Internal(format!(
+                "internal error: point {i} of the {kind} has no row"
+            ))
+        })?;
         text.push_str(row);
         let fields = parse_line(row).unwrap_or_default();
         if fields.get(c_error).is_some_and(|e| !e.is_empty()) {

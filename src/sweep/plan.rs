@@ -15,10 +15,12 @@
 
 use std::collections::HashMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use super::PointSummary;
+use crate::error::{Error, Result};
 use crate::stability::{
     NormalForce, OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
 };
@@ -27,8 +29,8 @@ use crate::stability::{
 #[derive(Debug, Clone)]
 pub struct PlannedPoint {
     /// Its operating point (with the stability model's μ), or why it has none (the point
-    /// fails with that reason).
-    pub op: Result<OperatingPoint, String>,
+    /// fails with that reason; shared, as one failed curve fails all its points).
+    pub op: Result<OperatingPoint, Arc<Error>>,
 }
 
 /// What the engine found for one point.
@@ -40,7 +42,7 @@ pub struct Executed {
     pub summary: Option<PointSummary>,
     /// The operating point as analysed (normal forces resolved), when it was resolved.
     pub op: Option<OperatingPoint>,
-    /// Why the point has no result.
+    /// Why the point has no result: the error's message, as the CSV's error column writes it.
     pub error: Option<String>,
 }
 
@@ -153,7 +155,7 @@ impl Plan {
         // Points without an operating point.
         for (index, p) in self.points.iter().enumerate() {
             if let (Err(e), false) = (&p.op, done[index]) {
-                emit(failed(index, None, e.clone()), None);
+                emit(failed(index, None, e.to_string()), None);
             }
         }
         // At most one model per thread at a time (memory): as many workers as threads, each
@@ -171,13 +173,15 @@ impl Plan {
         let run_group = |group: &Group, todo: &[usize]| {
             let first_op = op_of(group.members[0]);
             stats.lock().expect("stats").model_builds += 1;
-            let prepared = catch_unwind(AssertUnwindSafe(|| {
-                PreparedAnalysis::new(&group.config, &first_op, &mut |_| {})
+            let prepared = catch_unwind(AssertUnwindSafe(|| -> Result<PreparedAnalysis> {
+                let prepared = PreparedAnalysis::new(&group.config, &first_op, &mut |_| {})?;
+                Ok(prepared)
             }))
-            .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
+            .unwrap_or_else(|panic| Err(internal(&panic)));
             let prepared = match prepared {
                 Ok(p) => p,
                 Err(e) => {
+                    let e = e.to_string();
                     for &i in todo {
                         emit(failed(i, Some(op_of(i)), e.clone()), None);
                     }
@@ -197,10 +201,11 @@ impl Plan {
                         }
                     }
                 }
-                let result = catch_unwind(AssertUnwindSafe(|| {
-                    prepared.analyse_with(&op, ShareScope::UnstableAndLeastDamped)
+                let result = catch_unwind(AssertUnwindSafe(|| -> Result<StabilityReport> {
+                    let report = prepared.analyse_with(&op, ShareScope::UnstableAndLeastDamped)?;
+                    Ok(report)
                 }))
-                .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
+                .unwrap_or_else(|panic| Err(internal(&panic)));
                 match result {
                     Ok(report) => {
                         let mut used = op;
@@ -220,7 +225,7 @@ impl Plan {
                             Some(&report),
                         );
                     }
-                    Err(e) => emit(failed(i, Some(op), e), None),
+                    Err(e) => emit(failed(i, Some(op), e.to_string()), None),
                 }
             });
         };
@@ -237,6 +242,11 @@ impl Plan {
         });
         stats.into_inner().expect("stats")
     }
+}
+
+/// A panic caught around a solve, as the point's error ([`Error::Internal`]).
+fn internal(panic: &Box<dyn std::any::Any + Send>) -> Error {
+    Error::Internal(format!("internal error: {}", panic_text(panic)))
 }
 
 /// The text of a caught panic.

@@ -3,7 +3,13 @@
 //! relative tolerance of 1e−9 of the step), e.g. `radius-m=200:800:50`,
 //! `traction-angle-deg=0,15,30`, `KRV=5e7:1.2e8:1e7`, `mu=0.2:0.4:0.1,0.6`.
 
+use crate::error::{Error, Result, ResultExt};
 use crate::stability::parameters::{self, Parameter};
+
+/// Malformed specification text ([`Error::InvalidInput`]).
+fn invalid(message: String) -> Error {
+    Error::InvalidInput(message)
+}
 
 /// Largest number of values one parameter may take.
 pub const MAX_VALUES: usize = 100_000;
@@ -336,9 +342,15 @@ impl Param {
 
     /// Checks one value against the parameter's domain (the checks that need the whole point
     /// — band order, curve limits — are made with the point).
-    pub fn check(self, value: f64) -> Result<(), String> {
+    pub fn check(self, value: f64) -> Result<()> {
         let name = self.name();
-        let fail = |what: &str| Err(format!("{name}={value}: {what}"));
+        let fail = |what: &str| {
+            Err(Error::OutOfDomain {
+                parameter: name.to_string(),
+                value,
+                requirement: what.to_string(),
+            })
+        };
         // The operating-point parameters: the table's range.
         if let Some(row) = parameters::by_name(name) {
             return if row.range.contains(value) {
@@ -391,14 +403,20 @@ pub struct ParamSpec {
 }
 
 /// Parses `NAME=VALUES`.
-pub fn parse_spec(text: &str) -> Result<ParamSpec, String> {
+pub fn parse_spec(text: &str) -> Result<ParamSpec> {
     let (name, values) = text.split_once('=').ok_or_else(|| {
-        format!("'{text}' is not NAME=VALUES (e.g. radius-m=200:800:50 or mu=0.3,0.4)")
+        invalid(format!(
+            "'{text}' is not NAME=VALUES (e.g. radius-m=200:800:50 or mu=0.3,0.4)"
+        ))
     })?;
     let name = name.trim();
-    let param = Param::from_name(name)
-        .ok_or_else(|| format!("unknown parameter '{name}'; known: {}", known_names()))?;
-    let values = parse_values(values).map_err(|e| format!("{}: {e}", param.name()))?;
+    let param = Param::from_name(name).ok_or_else(|| {
+        invalid(format!(
+            "unknown parameter '{name}'; known: {}",
+            known_names()
+        ))
+    })?;
+    let values = parse_values(values).context(param.name())?;
     for &v in &values {
         param.check(v)?;
     }
@@ -406,15 +424,15 @@ pub fn parse_spec(text: &str) -> Result<ParamSpec, String> {
 }
 
 /// Parses several specifications, rejecting a parameter given twice.
-pub fn parse_specs<S: AsRef<str>>(texts: &[S]) -> Result<Vec<ParamSpec>, String> {
+pub fn parse_specs<S: AsRef<str>>(texts: &[S]) -> Result<Vec<ParamSpec>> {
     let mut specs: Vec<ParamSpec> = Vec::new();
     for text in texts {
         let spec = parse_spec(text.as_ref())?;
         if specs.iter().any(|s| s.param == spec.param) {
-            return Err(format!(
+            return Err(invalid(format!(
                 "parameter {} is given twice (give all its values in one list)",
                 spec.param.name()
-            ));
+            )));
         }
         specs.push(spec);
     }
@@ -423,15 +441,15 @@ pub fn parse_specs<S: AsRef<str>>(texts: &[S]) -> Result<Vec<ParamSpec>, String>
 
 /// Parses a comma-separated list of numbers and `start:stop:step` ranges; a value may not
 /// appear twice.
-pub fn parse_values(text: &str) -> Result<Vec<f64>, String> {
+pub fn parse_values(text: &str) -> Result<Vec<f64>> {
     if text.trim().is_empty() {
-        return Err("no values given".into());
+        return Err(invalid("no values given".into()));
     }
     let mut values = Vec::new();
     for item in text.split(',') {
         let item = item.trim();
         if item.is_empty() {
-            return Err(format!("empty item in the list '{text}'"));
+            return Err(invalid(format!("empty item in the list '{text}'")));
         }
         if item.contains(':') {
             values.extend(parse_range(item)?);
@@ -439,52 +457,54 @@ pub fn parse_values(text: &str) -> Result<Vec<f64>, String> {
             values.push(number(item)?);
         }
         if values.len() > MAX_VALUES {
-            return Err(format!("more than {MAX_VALUES} values"));
+            return Err(invalid(format!("more than {MAX_VALUES} values")));
         }
     }
     for (i, v) in values.iter().enumerate() {
         if values[..i].contains(v) {
-            return Err(format!("the value {v} appears twice"));
+            return Err(invalid(format!("the value {v} appears twice")));
         }
     }
     Ok(values)
 }
 
-fn number(text: &str) -> Result<f64, String> {
+fn number(text: &str) -> Result<f64> {
     let v: f64 = text
         .trim()
         .parse()
-        .map_err(|_| format!("'{text}' is not a number"))?;
+        .map_err(|_| invalid(format!("'{text}' is not a number")))?;
     if !v.is_finite() {
-        return Err(format!("'{text}' is not a finite number"));
+        return Err(invalid(format!("'{text}' is not a finite number")));
     }
     Ok(v + 0.0)
 }
 
 /// `start:stop:step`, stop included within 1e−9 of a step; the values are start + i·step
 /// rounded to 13 significant digits, so that 0:1:0.1 gives 0.3 and not 0.30000000000000004.
-pub fn parse_range(text: &str) -> Result<Vec<f64>, String> {
+pub fn parse_range(text: &str) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(':').collect();
     let [start, stop, step] = parts[..] else {
-        return Err(format!("the range '{text}' is not start:stop:step"));
+        return Err(invalid(format!(
+            "the range '{text}' is not start:stop:step"
+        )));
     };
     let (start, stop, step) = (number(start)?, number(stop)?, number(step)?);
     if step == 0.0 {
-        return Err(format!("the range '{text}' has step 0"));
+        return Err(invalid(format!("the range '{text}' has step 0")));
     }
     let span = (stop - start) / step;
     if span < -1e-9 {
-        return Err(if start < stop {
+        return Err(invalid(if start < stop {
             format!("the range '{text}' has a step of the wrong sign (from {start} up to {stop} needs a step > 0)")
         } else {
             format!("the range '{text}' is empty (from {start} down to {stop} needs a step < 0)")
-        });
+        }));
     }
     let count = (span + 1e-9).floor() + 1.0;
     if !(count.is_finite() && count <= MAX_VALUES as f64) {
-        return Err(format!(
+        return Err(invalid(format!(
             "the range '{text}' has more than {MAX_VALUES} values"
-        ));
+        )));
     }
     Ok((0..count as usize)
         .map(|i| round13(start + i as f64 * step))
