@@ -109,16 +109,25 @@ fn csv_error(path: &str, e: impl std::fmt::Display) -> CliError {
     CliError(format!("cannot write {path}: {e}"))
 }
 
+/// A row the CSV writer could not write to `out_name` (a file or stdout), as the master's
+/// error: [`crate::Error::Io`] when the output failed, [`crate::Error::Internal`] otherwise
+/// (a row of the wrong length).
+fn row_error(out_name: &str, e: csv::Error) -> crate::Error {
+    let text = format!("cannot write {out_name}: {e}");
+    match e.into_kind() {
+        csv::ErrorKind::Io(source) => crate::Error::Io {
+            action: "write",
+            path: out_name.into(),
+            source,
+        },
+        _ => crate::Error::Internal(text),
+    }
+}
+
 /// Runs the command.
 pub fn run(args: &CosimArgs) -> CliResult {
-    let fail = |e: crate::cosim::CosimError| CliError(e.0);
-    let input = args
-        .input
-        .as_deref()
-        .map(InputTable::read)
-        .transpose()
-        .map_err(fail)?;
-    let mut system = CosimSystem::open(&args.ssp).map_err(fail)?;
+    let input = args.input.as_deref().map(InputTable::read).transpose()?;
+    let mut system = CosimSystem::open(&args.ssp)?;
     for assignment in &args.set {
         let (name, value) = assignment.split_once('=').ok_or_else(|| {
             CliError(format!(
@@ -127,11 +136,9 @@ pub fn run(args: &CosimArgs) -> CliResult {
         })?;
         system
             .set_parameter(name.trim(), value)
-            .map_err(|e| CliError(format!("--set {}", e.0)))?;
+            .map_err(|e| CliError(format!("--set {e}")))?;
     }
-    let experiment = system
-        .experiment(args.start, args.stop, args.step)
-        .map_err(fail)?;
+    let experiment = system.experiment(args.start, args.stop, args.step)?;
     let columns = system.columns();
     let out_name = args
         .out
@@ -161,32 +168,30 @@ pub fn run(args: &CosimArgs) -> CliResult {
     let mut last_time = experiment.start_s;
     let started = Instant::now();
     let mut last_report = Instant::now();
-    let summary = system
-        .run(
-            &options,
-            &mut |t, row| {
-                let mut record = vec![format!("{t}")];
-                record.extend(row.iter().map(format_value));
-                writer.write_record(&record).map_err(|e| {
-                    crate::cosim::CosimError(format!("cannot write {out_name}: {e}"))
-                })?;
-                last_row = row.to_vec();
-                last_time = t;
-                Ok(())
-            },
-            &mut |step, steps, t| {
-                if last_report.elapsed() >= Duration::from_secs(2)
-                    || (step == steps && steps > 1 && started.elapsed() >= Duration::from_secs(2))
-                {
-                    eprintln!(
-                        "cosim: step {step}/{steps}, t = {t} s ({:.1} s elapsed)",
-                        started.elapsed().as_secs_f64()
-                    );
-                    last_report = Instant::now();
-                }
-            },
-        )
-        .map_err(fail)?;
+    let summary = system.run(
+        &options,
+        &mut |t, row| {
+            let mut record = vec![format!("{t}")];
+            record.extend(row.iter().map(format_value));
+            writer
+                .write_record(&record)
+                .map_err(|e| row_error(&out_name, e))?;
+            last_row = row.to_vec();
+            last_time = t;
+            Ok(())
+        },
+        &mut |step, steps, t| {
+            if last_report.elapsed() >= Duration::from_secs(2)
+                || (step == steps && steps > 1 && started.elapsed() >= Duration::from_secs(2))
+            {
+                eprintln!(
+                    "cosim: step {step}/{steps}, t = {t} s ({:.1} s elapsed)",
+                    started.elapsed().as_secs_f64()
+                );
+                last_report = Instant::now();
+            }
+        },
+    )?;
     writer.flush().map_err(|e| csv_error(&out_name, e))?;
     drop(writer);
     for warning in &summary.warnings {

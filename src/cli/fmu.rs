@@ -242,12 +242,11 @@ pub fn run(args: &FmuArgs) -> CliResult {
         .curving_out
         .clone()
         .unwrap_or_else(|| default_curving_fmu_path(root));
-    let report = package(&so, &out).map_err(|e| CliError(e.to_string()))?;
-    let curving = package(&curving_so, &curving_out).map_err(|e| CliError(e.to_string()))?;
+    let report = package(&so, &out).map_err(crate::Error::from)?;
+    let curving = package(&curving_so, &curving_out).map_err(crate::Error::from)?;
     // The SSP system joining both (src/cosim/ssp.rs), beside the stability FMU.
     let ssp = out.with_file_name(crate::cosim::ssp::SSP_FILE_NAME);
-    let system = crate::cosim::ssp::write_curve_to_stability(&curving_out, &out, &ssp)
-        .map_err(|e| CliError(e.0))?;
+    let system = crate::cosim::ssp::write_curve_to_stability(&curving_out, &out, &ssp)?;
     eprintln!(
         "wrote {} ({} connections)",
         ssp.display(),

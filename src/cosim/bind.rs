@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::ssd::{Component, ConnectorKind, ConnectorType, SystemStructure};
-use super::CosimError;
+use crate::error::{Error, Result, ResultExt};
 use crate::fmi::archive::{self, TempDir};
 use crate::fmi::{Causality, Fmu, ModelDescription, Value, VariableType};
 
@@ -85,8 +85,9 @@ impl std::fmt::Debug for CosimSystem {
     }
 }
 
-fn err(message: impl Into<String>) -> CosimError {
-    CosimError(message.into())
+/// A system the SSP describes that cannot be co-simulated as written ([`Error::InvalidInput`]).
+fn err(message: impl Into<String>) -> Error {
+    Error::InvalidInput(message.into())
 }
 
 fn connector_type_matches(declared: &ConnectorType, actual: VariableType) -> bool {
@@ -114,7 +115,7 @@ fn declared_variable_type(t: &ConnectorType) -> Option<VariableType> {
 fn resolve_component_connectors(
     component: &Component,
     md: &ModelDescription,
-) -> Result<Vec<ResolvedConnector>, CosimError> {
+) -> Result<Vec<ResolvedConnector>> {
     component
         .connectors
         .iter()
@@ -184,12 +185,12 @@ fn compatible(a: VariableType, b: VariableType) -> bool {
 
 impl CosimSystem {
     /// Opens the `.ssp` at `path` (see the module documentation for what is checked).
-    pub fn open(path: &Path) -> Result<CosimSystem, CosimError> {
+    pub fn open(path: &Path) -> Result<CosimSystem> {
         let dir = archive::extract(path).map_err(|e| match e {
             crate::fmi::FmiError::Archive { reason, .. } => {
                 err(format!("invalid SSP archive {}: {reason}", path.display()))
             }
-            other => err(other.to_string()),
+            other => Error::Fmi(other),
         })?;
         let ssd_path = dir.path().join("SystemStructure.ssd");
         let text = std::fs::read_to_string(&ssd_path).map_err(|e| {
@@ -199,7 +200,11 @@ impl CosimSystem {
                     path.display()
                 ))
             } else {
-                err(format!("{}: SystemStructure.ssd: {e}", path.display()))
+                Error::Fmi(crate::fmi::FmiError::Io {
+                    path: "SystemStructure.ssd".into(),
+                    source: e,
+                })
+                .context(path.display().to_string())
             }
         })?;
         let structure = SystemStructure::parse(&text)?;
@@ -220,7 +225,7 @@ impl CosimSystem {
                 )));
             }
             let fmu = Fmu::open(&fmu_path)
-                .map_err(|e| err(format!("component \"{}\": {e}", component.name)))?;
+                .with_context(|| format!("component \"{}\"", component.name))?;
             connectors.push(resolve_component_connectors(
                 component,
                 fmu.model_description(),
@@ -311,7 +316,7 @@ impl CosimSystem {
         }
     }
 
-    fn find_endpoint(&self, element: Option<&str>, connector: &str) -> Result<Endpoint, String> {
+    fn find_endpoint(&self, element: Option<&str>, connector: &str) -> Result<Endpoint> {
         match element {
             None => self
                 .structure
@@ -320,7 +325,7 @@ impl CosimSystem {
                 .iter()
                 .position(|c| c.name == connector)
                 .map(Endpoint::System)
-                .ok_or_else(|| format!("the system has no connector \"{connector}\"")),
+                .ok_or_else(|| err(format!("the system has no connector \"{connector}\""))),
             Some(element) => {
                 let i = self
                     .structure
@@ -328,19 +333,21 @@ impl CosimSystem {
                     .components
                     .iter()
                     .position(|c| c.name == element)
-                    .ok_or_else(|| format!("the system has no element \"{element}\""))?;
+                    .ok_or_else(|| err(format!("the system has no element \"{element}\"")))?;
                 self.connectors[i]
                     .iter()
                     .position(|c| c.name == connector)
                     .map(|k| Endpoint::Component(i, k))
                     .ok_or_else(|| {
-                        format!("component \"{element}\" has no connector \"{connector}\"")
+                        err(format!(
+                            "component \"{element}\" has no connector \"{connector}\""
+                        ))
                     })
             }
         }
     }
 
-    fn resolve_links(&mut self) -> Result<(), CosimError> {
+    fn resolve_links(&mut self) -> Result<()> {
         let system = &self.structure.system;
         // System connectors: type from their element, else from what they connect to.
         let mut system_types: Vec<Option<(VariableType, Option<String>)>> = system
@@ -368,10 +375,10 @@ impl CosimSystem {
             );
             let from = self
                 .find_endpoint(c.start_element.as_deref(), &c.start_connector)
-                .map_err(|e| err(format!("{what}: {e}")))?;
+                .context(what.as_str())?;
             let to = self
                 .find_endpoint(c.end_element.as_deref(), &c.end_connector)
-                .map_err(|e| err(format!("{what}: {e}")))?;
+                .context(what.as_str())?;
             let kind_of = |end: Endpoint| match end {
                 Endpoint::System(k) => (true, system.connectors[k].kind),
                 Endpoint::Component(i, k) => (false, self.connectors[i][k].kind),
@@ -426,7 +433,7 @@ impl CosimSystem {
                 })?;
                 Ok(ResolvedConnector { name: c.name.clone(), kind: c.kind, variable_type, unit })
             })
-            .collect::<Result<_, CosimError>>()?;
+            .collect::<Result<_>>()?;
         for (index, link) in links.iter().enumerate() {
             let (a, b) = (self.connector(link.from), self.connector(link.to));
             let what = format!(
@@ -455,7 +462,7 @@ impl CosimSystem {
     }
 
     /// Kahn's algorithm over component → component links, ties in document order.
-    fn dependency_order(&self) -> Result<Vec<usize>, CosimError> {
+    fn dependency_order(&self) -> Result<Vec<usize>> {
         let n = self.fmus.len();
         let mut edges = vec![std::collections::BTreeSet::new(); n];
         for link in &self.links {

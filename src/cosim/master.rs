@@ -22,7 +22,7 @@
 
 use super::bind::{CosimSystem, Endpoint};
 use super::series::{InputSignal, InputTable};
-use super::CosimError;
+use crate::error::{Error, Result, ResultExt};
 use crate::fmi::{Instance, InstantiateOptions, Status, Value, VariableType};
 
 /// When a step samples the input time series.
@@ -95,7 +95,7 @@ pub struct RunSummary {
 }
 
 /// The receiver of each result row: (t in s, the values in column order).
-pub type RowSink<'a> = dyn FnMut(f64, &[Value]) -> Result<(), CosimError> + 'a;
+pub type RowSink<'a> = dyn FnMut(f64, &[Value]) -> Result<()> + 'a;
 
 /// A series column bound to the connector it drives.
 struct Driven {
@@ -112,7 +112,7 @@ impl CosimSystem {
         start_s: Option<f64>,
         stop_s: Option<f64>,
         step_s: Option<f64>,
-    ) -> Result<Experiment, CosimError> {
+    ) -> Result<Experiment> {
         let default = self.structure.default_experiment.unwrap_or_default();
         let start = start_s.or(default.start_time_s).unwrap_or(0.0);
         let stop = stop_s.or(default.stop_time_s).unwrap_or(1.0);
@@ -129,16 +129,24 @@ impl CosimSystem {
         });
         for (name, v) in [("start", start), ("stop", stop), ("step", step)] {
             if !v.is_finite() {
-                return Err(CosimError(format!("--{name} must be finite, got {v}")));
+                return Err(Error::OutOfRange {
+                    parameter: format!("--{name}"),
+                    requirement: "finite".into(),
+                    value: v,
+                });
             }
         }
         if stop < start {
-            return Err(CosimError(format!(
+            return Err(Error::InvalidInput(format!(
                 "the stop time {stop} s lies before the start time {start} s"
             )));
         }
         if step <= 0.0 {
-            return Err(CosimError(format!("the step must be > 0 s, got {step}")));
+            return Err(Error::OutOfRange {
+                parameter: "the step".into(),
+                requirement: "> 0 s".into(),
+                value: step,
+            });
         }
         Ok(Experiment {
             start_s: start,
@@ -147,7 +155,7 @@ impl CosimSystem {
         })
     }
 
-    fn bind_input(&self, table: &InputTable) -> Result<Vec<Driven>, CosimError> {
+    fn bind_input(&self, table: &InputTable) -> Result<Vec<Driven>> {
         let components = &self.structure.system.components;
         table
             .columns
@@ -168,7 +176,7 @@ impl CosimSystem {
                             .map(Endpoint::System)
                     })
                     .ok_or_else(|| {
-                        CosimError(format!(
+                        Error::InvalidInput(format!(
                             "{}: column \"{name}\" names no connector (columns are time and <component>.<input connector>, components: {})",
                             table.origin,
                             self.component_names().join(", ")
@@ -181,14 +189,14 @@ impl CosimSystem {
                         | (Endpoint::System(_), super::ssd::ConnectorKind::Input)
                 );
                 if !is_input {
-                    return Err(CosimError(format!(
+                    return Err(Error::InvalidInput(format!(
                         "{}: column \"{name}\" names a connector of kind {}, not an input",
                         table.origin,
                         connector.kind.name()
                     )));
                 }
                 if self.links.iter().any(|l| l.to == target) {
-                    return Err(CosimError(format!(
+                    return Err(Error::InvalidInput(format!(
                         "{}: column \"{name}\" drives an input that a connection drives already",
                         table.origin
                     )));
@@ -212,7 +220,7 @@ impl CosimSystem {
         options: &RunOptions,
         on_row: &mut RowSink,
         progress: &mut dyn FnMut(usize, usize, f64),
-    ) -> Result<RunSummary, CosimError> {
+    ) -> Result<RunSummary> {
         let experiment = options.experiment;
         let driven = match &options.input {
             Some(table) => self.bind_input(table)?,
@@ -246,7 +254,9 @@ impl CosimSystem {
         let mut instances: Vec<Instance> = Vec::with_capacity(n);
         for (i, fmu) in self.fmus.iter().enumerate() {
             let at = |what: &str, e: crate::fmi::FmiError| {
-                CosimError(format!("component \"{}\": {what}: {e}", names[i]))
+                Error::Fmi(e)
+                    .context(what)
+                    .context(format!("component \"{}\"", names[i]))
             };
             let mut instance = fmu
                 .instantiate_with(&names[i], instance_options)
@@ -287,10 +297,9 @@ impl CosimSystem {
             for &i in &self.order {
                 let instance = &mut instances[i];
                 let at = |what: &str, e: crate::fmi::FmiError| {
-                    CosimError(format!(
-                        "component \"{}\": {what} at t = {t} s: {e}",
-                        names[i]
-                    ))
+                    Error::Fmi(e)
+                        .context(format!("{what} at t = {t} s"))
+                        .context(format!("component \"{}\"", names[i]))
                 };
                 if k == 0 {
                     instance
@@ -363,9 +372,10 @@ impl CosimSystem {
             }
         }
         for (i, instance) in instances.iter_mut().enumerate() {
-            instance.terminate().map_err(|e| {
-                CosimError(format!("component \"{}\": fmi2Terminate: {e}", names[i]))
-            })?;
+            instance
+                .terminate()
+                .context("fmi2Terminate")
+                .with_context(|| format!("component \"{}\"", names[i]))?;
         }
         summary_warnings(&mut instances, experiment.stop_s);
         Ok(RunSummary {

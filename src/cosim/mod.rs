@@ -12,6 +12,10 @@
 //! - [`series`]: the input CSV (interpolation) and value formatting;
 //! - [`ssp`]: writing an .ssp from .fmu files (same-named output → input connections).
 //!
+//! Errors are the library's [`crate::Error`]: a system the reader or the master refuses is
+//! [`crate::Error::InvalidInput`], an FMU that fails is [`crate::Error::Fmi`] with the
+//! component (and the call and time) in front.
+//!
 //! ```no_run
 //! use corrugation::cosim::{CosimSystem, Experiment, InputSampling, RunOptions};
 //! let mut system = CosimSystem::open("target/fmu/CurveToStability.ssp".as_ref())?;
@@ -23,7 +27,7 @@
 //!     Ok(())
 //! }, &mut |_, _, _| {})?;
 //! println!("{} steps", summary.steps);
-//! # Ok::<(), corrugation::cosim::CosimError>(())
+//! # Ok::<(), corrugation::Error>(())
 //! ```
 
 pub mod bind;
@@ -37,14 +41,3 @@ pub use bind::CosimSystem;
 pub use master::{Experiment, InputSampling, RunOptions, RunSummary};
 pub use series::{InputSignal, InputTable};
 pub use ssd::SystemStructure;
-
-/// A co-simulation failure, as one line naming what is at fault.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct CosimError(pub String);
-
-impl From<crate::fmi::FmiError> for CosimError {
-    fn from(e: crate::fmi::FmiError) -> Self {
-        CosimError(e.to_string())
-    }
-}

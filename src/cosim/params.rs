@@ -7,11 +7,12 @@ use std::path::Path;
 
 use super::bind::CosimSystem;
 use super::ssd::{ParameterSet, ParameterSource};
-use super::CosimError;
+use crate::error::{Error, Result};
 use crate::fmi::{Causality, Value};
 
-fn err(message: impl Into<String>) -> CosimError {
-    CosimError(message.into())
+/// A parameter value that cannot be applied as given ([`Error::InvalidInput`]).
+fn err(message: impl Into<String>) -> Error {
+    Error::InvalidInput(message.into())
 }
 
 fn compatible(a: crate::fmi::VariableType, b: crate::fmi::VariableType) -> bool {
@@ -23,7 +24,7 @@ impl CosimSystem {
     /// Sets (or overrides) the value of `component.variable` before initialisation, like a
     /// system-level parameter binding that comes last; `text` is parsed as the variable's
     /// type (Boolean as true/false/1/0). The variable must be a parameter or an input.
-    pub fn set_parameter(&mut self, name: &str, text: &str) -> Result<(), CosimError> {
+    pub fn set_parameter(&mut self, name: &str, text: &str) -> Result<()> {
         let (i, variable_name) = self
             .structure
             .system
@@ -86,10 +87,10 @@ impl CosimSystem {
     pub(super) fn load_parameter_sets(
         &self,
         ssp: &Path,
-    ) -> Result<Vec<(usize, String, ParameterSet)>, CosimError> {
+    ) -> Result<Vec<(usize, String, ParameterSet)>> {
         // (level: 0 component, 1 system; owner; prefix; set) flattened in precedence order.
         let mut sets = Vec::new();
-        let read = |source: &ParameterSource| -> Result<ParameterSet, CosimError> {
+        let read = |source: &ParameterSource| -> Result<ParameterSet> {
             match source {
                 ParameterSource::Inline(set) => Ok(set.clone()),
                 ParameterSource::File(file) => {
@@ -115,7 +116,7 @@ impl CosimSystem {
     pub(super) fn resolve_parameters(
         &mut self,
         sets: &[(usize, String, ParameterSet)],
-    ) -> Result<(), CosimError> {
+    ) -> Result<()> {
         let mut values: Vec<BTreeMap<String, Value>> = vec![BTreeMap::new(); self.fmus.len()];
         for (owner, prefix, set) in sets {
             for p in &set.parameters {

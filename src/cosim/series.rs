@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use super::CosimError;
+use crate::error::{Error, Result};
 use crate::fmi::{Value, VariableType};
 
 /// A parsed input table: times and raw text columns, not yet tied to connectors.
@@ -26,15 +26,15 @@ pub struct InputTable {
 
 impl InputTable {
     /// Reads and parses a CSV file.
-    pub fn read(path: &Path) -> Result<InputTable, CosimError> {
+    pub fn read(path: &Path) -> Result<InputTable> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| CosimError(format!("--input {}: {e}", path.display())))?;
+            .map_err(|e| Error::InvalidInput(format!("--input {}: {e}", path.display())))?;
         InputTable::parse(&text, &path.display().to_string())
     }
 
     /// Parses CSV text (`origin` names it in errors).
-    pub fn parse(text: &str, origin: &str) -> Result<InputTable, CosimError> {
-        let bad = |what: String| CosimError(format!("{origin}: {what}"));
+    pub fn parse(text: &str, origin: &str) -> Result<InputTable> {
+        let bad = |what: String| Error::InvalidInput(format!("{origin}: {what}"));
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .comment(Some(b'#'))
@@ -129,13 +129,13 @@ impl InputSignal {
         times_s: &[f64],
         cells: &[String],
         variable_type: VariableType,
-    ) -> Result<InputSignal, CosimError> {
+    ) -> Result<InputSignal> {
         let values = cells
             .iter()
             .enumerate()
             .map(|(row, cell)| {
                 parse_cell(cell, variable_type).ok_or_else(|| {
-                    CosimError(format!(
+                    Error::InvalidInput(format!(
                         "{origin}: line {}: column \"{name}\": \"{cell}\" is not a valid {}",
                         row + 2,
                         variable_type.name()

@@ -10,13 +10,13 @@
 //! `ParameterBindings` (a `source` .ssv file or inline `ssv:ParameterSet`, with `prefix`), and
 //! `DefaultExperiment` (`startTime`, `stopTime`). Geometry, graphical elements and annotations
 //! are ignored. What a co-simulation of FMUs cannot honour without more machinery is refused
-//! with a one-line [`CosimError`] naming it: nested systems, signal dictionaries, components
+//! with a one-line [`Error`] naming it: nested systems, signal dictionaries, components
 //! that are not FMUs, model-exchange implementation, connection transformations, parameter
 //! mappings, `sourceBase="component"`, URIs with a scheme, and (in the master) unit conversion.
 
 use roxmltree::{Document, Node};
 
-use super::CosimError;
+use crate::error::{Error, Result, ResultExt};
 use crate::fmi::Value;
 
 /// The SSD namespace (SSP 1.0, also used by 1.x).
@@ -189,8 +189,9 @@ pub struct SystemStructure {
     pub default_experiment: Option<SspDefaultExperiment>,
 }
 
-fn err(message: impl Into<String>) -> CosimError {
-    CosimError(message.into())
+/// An SSD or SSV this reader refuses ([`Error::InvalidInput`]).
+fn err(message: impl Into<String>) -> Error {
+    Error::InvalidInput(message.into())
 }
 
 fn elements<'a, 'input: 'a>(node: Node<'a, 'input>) -> impl Iterator<Item = Node<'a, 'input>> + 'a {
@@ -201,7 +202,7 @@ fn child<'a, 'input>(node: Node<'a, 'input>, name: &str) -> Option<Node<'a, 'inp
     elements(node).find(|c| c.tag_name().name() == name)
 }
 
-fn required<'a>(node: Node<'a, '_>, attribute: &str) -> Result<&'a str, CosimError> {
+fn required<'a>(node: Node<'a, '_>, attribute: &str) -> Result<&'a str> {
     node.attribute(attribute).ok_or_else(|| {
         err(format!(
             "<{}> lacks the required attribute {attribute}",
@@ -210,7 +211,7 @@ fn required<'a>(node: Node<'a, '_>, attribute: &str) -> Result<&'a str, CosimErr
     })
 }
 
-fn number(node: Node, attribute: &str) -> Result<Option<f64>, CosimError> {
+fn number(node: Node, attribute: &str) -> Result<Option<f64>> {
     match node.attribute(attribute) {
         None => Ok(None),
         Some(text) => match text.trim().parse::<f64>() {
@@ -223,7 +224,7 @@ fn number(node: Node, attribute: &str) -> Result<Option<f64>, CosimError> {
     }
 }
 
-fn check_namespace(node: Node, expected: &str, file: &str) -> Result<(), CosimError> {
+fn check_namespace(node: Node, expected: &str, file: &str) -> Result<()> {
     match node.tag_name().namespace() {
         Some(ns) if ns == expected => Ok(()),
         other => Err(err(format!(
@@ -234,7 +235,7 @@ fn check_namespace(node: Node, expected: &str, file: &str) -> Result<(), CosimEr
     }
 }
 
-fn check_version(node: Node, file: &str) -> Result<String, CosimError> {
+fn check_version(node: Node, file: &str) -> Result<String> {
     let version = required(node, "version")?.trim().to_string();
     let ok = version
         .strip_prefix("1.")
@@ -250,7 +251,7 @@ fn check_version(node: Node, file: &str) -> Result<String, CosimError> {
 
 impl SystemStructure {
     /// Parses the text of a `SystemStructure.ssd`.
-    pub fn parse(xml: &str) -> Result<SystemStructure, CosimError> {
+    pub fn parse(xml: &str) -> Result<SystemStructure> {
         const FILE: &str = "SystemStructure.ssd";
         let document =
             Document::parse(xml).map_err(|e| err(format!("{FILE}: not well-formed XML: {e}")))?;
@@ -266,16 +267,16 @@ impl SystemStructure {
         let name = required(root, "name")?.to_string();
         let system_node =
             child(root, "System").ok_or_else(|| err(format!("{FILE}: no <ssd:System> element")))?;
-        let system = parse_system(system_node).map_err(|e| err(format!("{FILE}: {e}")))?;
+        let system = parse_system(system_node).context(FILE)?;
         let default_experiment = child(root, "DefaultExperiment")
             .map(|node| {
-                Ok::<_, CosimError>(SspDefaultExperiment {
+                Ok::<_, Error>(SspDefaultExperiment {
                     start_time_s: number(node, "startTime")?,
                     stop_time_s: number(node, "stopTime")?,
                 })
             })
             .transpose()
-            .map_err(|e| err(format!("{FILE}: {e}")))?;
+            .context(FILE)?;
         Ok(SystemStructure {
             name,
             version,
@@ -290,7 +291,7 @@ impl SystemStructure {
     }
 }
 
-fn parse_system(node: Node) -> Result<System, CosimError> {
+fn parse_system(node: Node) -> Result<System> {
     let name = required(node, "name")?.to_string();
     let mut components: Vec<Component> = Vec::new();
     let mut connections = Vec::new();
@@ -351,12 +352,10 @@ fn parse_system(node: Node) -> Result<System, CosimError> {
     })
 }
 
-fn parse_component(node: Node) -> Result<Component, CosimError> {
+fn parse_component(node: Node) -> Result<Component> {
     let name = required(node, "name")?.to_string();
     let what = format!("component \"{name}\"");
-    let source = required(node, "source")
-        .map_err(|e| err(format!("{what}: {e}")))?
-        .to_string();
+    let source = required(node, "source").context(what.as_str())?.to_string();
     let kind = node
         .attribute("type")
         .unwrap_or("application/x-fmu-sharedlibrary");
@@ -373,7 +372,7 @@ fn parse_component(node: Node) -> Result<Component, CosimError> {
             )))
         }
     }
-    check_relative(&source).map_err(|e| err(format!("{what}: source: {e}")))?;
+    check_relative(&source).with_context(|| format!("{what}: source"))?;
     Ok(Component {
         connectors: parse_connectors(node, &what)?,
         parameter_bindings: parse_bindings(node, &what)?,
@@ -383,40 +382,38 @@ fn parse_component(node: Node) -> Result<Component, CosimError> {
 }
 
 /// Accepts a relative URI reference without a scheme or fragment (a path inside the .ssp).
-fn check_relative(uri: &str) -> Result<(), String> {
+fn check_relative(uri: &str) -> Result<()> {
     if uri.is_empty() {
-        return Err("empty".into());
+        return Err(err("empty"));
     }
     if let Some(colon) = uri.find(':') {
         if !uri[..colon].contains('/') {
-            return Err(format!(
+            return Err(err(format!(
                 "\"{uri}\" has a URI scheme; only paths relative to the SSD are supported"
-            ));
+            )));
         }
     }
     if uri.contains('#') {
-        return Err(format!(
+        return Err(err(format!(
             "\"{uri}\" has a fragment; only whole files are supported"
-        ));
+        )));
     }
     if uri.starts_with('/') {
-        return Err(format!(
+        return Err(err(format!(
             "\"{uri}\" is absolute; only relative paths are supported"
-        ));
+        )));
     }
     Ok(())
 }
 
-fn parse_connectors(node: Node, what: &str) -> Result<Vec<Connector>, CosimError> {
+fn parse_connectors(node: Node, what: &str) -> Result<Vec<Connector>> {
     let Some(list) = child(node, "Connectors") else {
         return Ok(Vec::new());
     };
     let mut connectors: Vec<Connector> = Vec::new();
     for c in elements(list).filter(|c| c.tag_name().name() == "Connector") {
-        let name = required(c, "name")
-            .map_err(|e| err(format!("{what}: {e}")))?
-            .to_string();
-        let kind = match required(c, "kind").map_err(|e| err(format!("{what}: {e}")))? {
+        let name = required(c, "name").context(what)?.to_string();
+        let kind = match required(c, "kind").context(what)? {
             "input" => ConnectorKind::Input,
             "output" => ConnectorKind::Output,
             "parameter" => ConnectorKind::Parameter,
@@ -453,7 +450,7 @@ fn parse_connectors(node: Node, what: &str) -> Result<Vec<Connector>, CosimError
     Ok(connectors)
 }
 
-fn parse_connection(node: Node, index: usize) -> Result<Connection, CosimError> {
+fn parse_connection(node: Node, index: usize) -> Result<Connection> {
     let what = format!("connection {index}");
     if let Some(t) = elements(node).find(|t| t.tag_name().name().ends_with("Transformation")) {
         return Err(err(format!(
@@ -461,7 +458,7 @@ fn parse_connection(node: Node, index: usize) -> Result<Connection, CosimError> 
             t.tag_name().name()
         )));
     }
-    let attr = |a: &str| required(node, a).map_err(|e| err(format!("{what}: {e}")));
+    let attr = |a: &str| required(node, a).context(what.as_str());
     let element = |a: &str| {
         node.attribute(a)
             .filter(|s| !s.is_empty())
@@ -475,7 +472,7 @@ fn parse_connection(node: Node, index: usize) -> Result<Connection, CosimError> 
     })
 }
 
-fn parse_bindings(node: Node, what: &str) -> Result<Vec<ParameterBinding>, CosimError> {
+fn parse_bindings(node: Node, what: &str) -> Result<Vec<ParameterBinding>> {
     let Some(list) = child(node, "ParameterBindings") else {
         return Ok(Vec::new());
     };
@@ -504,12 +501,11 @@ fn parse_bindings(node: Node, what: &str) -> Result<Vec<ParameterBinding>, Cosim
         let source = match (b.attribute("source"), inline) {
             (Some(source), None) => {
                 check_relative(source)
-                    .map_err(|e| err(format!("{what}: parameter binding source: {e}")))?;
+                    .with_context(|| format!("{what}: parameter binding source"))?;
                 ParameterSource::File(source.to_string())
             }
             (None, Some(set)) => ParameterSource::Inline(
-                parse_parameter_set_node(set, "inline ParameterSet")
-                    .map_err(|e| err(format!("{what}: {e}")))?,
+                parse_parameter_set_node(set, "inline ParameterSet").context(what)?,
             ),
             (Some(_), Some(_)) => {
                 return Err(err(format!(
@@ -532,7 +528,7 @@ fn parse_bindings(node: Node, what: &str) -> Result<Vec<ParameterBinding>, Cosim
 
 impl ParameterSet {
     /// Parses the text of an `.ssv` file (`file` names it in errors).
-    pub fn parse(xml: &str, file: &str) -> Result<ParameterSet, CosimError> {
+    pub fn parse(xml: &str, file: &str) -> Result<ParameterSet> {
         let document =
             Document::parse(xml).map_err(|e| err(format!("{file}: not well-formed XML: {e}")))?;
         let root = document.root_element();
@@ -548,14 +544,12 @@ impl ParameterSet {
     }
 }
 
-fn parse_parameter_set_node(node: Node, file: &str) -> Result<ParameterSet, CosimError> {
+fn parse_parameter_set_node(node: Node, file: &str) -> Result<ParameterSet> {
     let name = node.attribute("name").unwrap_or_default().to_string();
     let mut parameters = Vec::new();
     if let Some(list) = child(node, "Parameters") {
         for p in elements(list).filter(|p| p.tag_name().name() == "Parameter") {
-            let pname = required(p, "name")
-                .map_err(|e| err(format!("{file}: {e}")))?
-                .to_string();
+            let pname = required(p, "name").context(file)?.to_string();
             let bad = |what: String| err(format!("{file}: parameter \"{pname}\": {what}"));
             let typed = elements(p)
                 .find(|t| t.tag_name().name() != "Annotations")

@@ -18,7 +18,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::ssd::{NS_SSC, NS_SSD, NS_SSV};
-use super::CosimError;
+use crate::error::{Error, Result, ResultExt};
 use crate::fmi::archive::{read_entries, write_zip};
 use crate::fmi::{Causality, ModelDescription, Value, VariableType};
 
@@ -92,7 +92,7 @@ pub fn write_curve_to_stability(
     curving_fmu: &Path,
     stability_fmu: &Path,
     out: &Path,
-) -> Result<SspReport, CosimError> {
+) -> Result<SspReport> {
     write_system(
         &SspSpec {
             name: "CurveToStability".into(),
@@ -140,19 +140,20 @@ struct Loaded {
     units: BTreeMap<String, Vec<(String, String)>>,
 }
 
-fn load(component: &SspComponent) -> Result<Loaded, CosimError> {
+fn load(component: &SspComponent) -> Result<Loaded> {
     let what = format!("{} ({})", component.name, component.fmu.display());
-    let bytes = std::fs::read(&component.fmu).map_err(|e| CosimError(format!("{what}: {e}")))?;
-    let entries = read_entries(&component.fmu).map_err(|e| CosimError(format!("{what}: {e}")))?;
+    let bytes =
+        std::fs::read(&component.fmu).map_err(|e| Error::InvalidInput(format!("{what}: {e}")))?;
+    let entries = read_entries(&component.fmu).context(what.as_str())?;
     let xml = entries
         .iter()
         .find(|(n, _)| n == "modelDescription.xml")
         .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
-        .ok_or_else(|| CosimError(format!("{what}: no modelDescription.xml")))?;
-    let md = ModelDescription::parse(&xml).map_err(|e| CosimError(format!("{what}: {e}")))?;
+        .ok_or_else(|| Error::InvalidInput(format!("{what}: no modelDescription.xml")))?;
+    let md = ModelDescription::parse(&xml).context(what.as_str())?;
     let mut units = BTreeMap::new();
-    let document =
-        roxmltree::Document::parse(&xml).map_err(|e| CosimError(format!("{what}: {e}")))?;
+    let document = roxmltree::Document::parse(&xml)
+        .map_err(|e| Error::InvalidInput(format!("{what}: {e}")))?;
     for unit in document.descendants().filter(|n| {
         n.has_tag_name("Unit")
             && n.parent()
@@ -173,7 +174,7 @@ fn load(component: &SspComponent) -> Result<Loaded, CosimError> {
         .fmu
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| CosimError(format!("{what}: not a file name")))?;
+        .ok_or_else(|| Error::InvalidInput(format!("{what}: not a file name")))?;
     Ok(Loaded {
         name: component.name.clone(),
         file_name,
@@ -206,14 +207,16 @@ fn value_element(value: &Value, unit: Option<&str>) -> String {
 }
 
 /// Writes the system `spec` as an .ssp at `out` (module documentation).
-pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError> {
+pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport> {
     if spec.components.is_empty() {
-        return Err(CosimError("a system needs at least one component".into()));
+        return Err(Error::InvalidInput(
+            "a system needs at least one component".into(),
+        ));
     }
     if !(spec.start_time_s.is_finite() && spec.stop_time_s.is_finite())
         || spec.stop_time_s < spec.start_time_s
     {
-        return Err(CosimError(format!(
+        return Err(Error::InvalidInput(format!(
             "the default experiment {} … {} s is not an interval",
             spec.start_time_s, spec.stop_time_s
         )));
@@ -225,13 +228,13 @@ pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError>
         .collect::<Result<Vec<_>, _>>()?;
     for (i, a) in loaded.iter().enumerate() {
         if loaded[..i].iter().any(|b| b.name == a.name) {
-            return Err(CosimError(format!(
+            return Err(Error::InvalidInput(format!(
                 "two components are named \"{}\"",
                 a.name
             )));
         }
         if loaded[..i].iter().any(|b| b.file_name == a.file_name) {
-            return Err(CosimError(format!(
+            return Err(Error::InvalidInput(format!(
                 "two components come from files named {}",
                 a.file_name
             )));
@@ -257,7 +260,7 @@ pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError>
                 [i] => {
                     let output = loaded[*i].md.variable(&input.name).expect("filtered");
                     if output.variable_type != input.variable_type {
-                        return Err(CosimError(format!(
+                        return Err(Error::InvalidInput(format!(
                             "{}.{} is {} but {}.{} is {}",
                             loaded[*i].name,
                             input.name,
@@ -271,7 +274,7 @@ pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError>
                 }
                 many => {
                     let names: Vec<&str> = many.iter().map(|&i| loaded[i].name.as_str()).collect();
-                    return Err(CosimError(format!(
+                    return Err(Error::InvalidInput(format!(
                         "input {}.{} is an output of several components ({})",
                         b.name,
                         input.name,
@@ -287,15 +290,17 @@ pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError>
         let (component, variable) = name
             .split_once('.')
             .and_then(|(c, v)| Some((loaded.iter().find(|l| l.name == c)?, v)))
-            .ok_or_else(|| CosimError(format!("start value \"{name}\" names no component")))?;
+            .ok_or_else(|| {
+                Error::InvalidInput(format!("start value \"{name}\" names no component"))
+            })?;
         let v = component.md.variable(variable).ok_or_else(|| {
-            CosimError(format!(
+            Error::InvalidInput(format!(
                 "start value \"{name}\": {} has no variable \"{variable}\"",
                 component.md.model_name
             ))
         })?;
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            return Err(CosimError(format!(
+            return Err(Error::InvalidInput(format!(
                 "start value \"{name}\": not a parameter or input"
             )));
         }
@@ -305,7 +310,7 @@ pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError>
                 (VariableType::Integer, VariableType::Enumeration)
             );
         if !same {
-            return Err(CosimError(format!(
+            return Err(Error::InvalidInput(format!(
                 "start value \"{name}\": a {} value for a {} variable",
                 value.variable_type().name(),
                 v.variable_type.name()
@@ -417,7 +422,7 @@ pub fn write_system(spec: &SspSpec, out: &Path) -> Result<SspReport, CosimError>
     for l in loaded.iter() {
         entries.push((format!("resources/{}", l.file_name), l.bytes.clone()));
     }
-    write_zip(out, &entries).map_err(|e| CosimError(e.to_string()))?;
+    write_zip(out, &entries)?;
     let bytes = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
     Ok(SspReport {
         ssp: out.to_path_buf(),

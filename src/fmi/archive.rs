@@ -60,14 +60,20 @@ impl Drop for TempDir {
     }
 }
 
-/// Checks that a zip entry name is a plain relative path that stays inside the extraction
-/// directory, and returns it as a path.
-fn safe_relative_path(name: &str) -> std::result::Result<PathBuf, String> {
+/// Checks that a zip entry name of `archive` is a plain relative path that stays inside the
+/// extraction directory, and returns it as a path ([`FmiError::Archive`] otherwise).
+fn safe_relative_path(archive: &Path, name: &str) -> Result<PathBuf> {
+    let bad = |reason: String| {
+        Err(FmiError::Archive {
+            path: archive.to_path_buf(),
+            reason,
+        })
+    };
     if name.contains('\0') {
-        return Err(format!("entry {name:?} contains a NUL byte"));
+        return bad(format!("entry {name:?} contains a NUL byte"));
     }
     if name.contains('\\') {
-        return Err(format!(
+        return bad(format!(
             "entry {name:?} contains a backslash (zip paths use '/')"
         ));
     }
@@ -78,19 +84,19 @@ fn safe_relative_path(name: &str) -> std::result::Result<PathBuf, String> {
             Component::Normal(part) => out.push(part),
             Component::CurDir => {}
             Component::ParentDir => {
-                return Err(format!(
+                return bad(format!(
                     "entry {name:?} contains '..' (path traversal refused)"
                 ))
             }
             Component::RootDir | Component::Prefix(_) => {
-                return Err(format!(
+                return bad(format!(
                     "entry {name:?} is an absolute path (path traversal refused)"
                 ))
             }
         }
     }
     if out.as_os_str().is_empty() {
-        return Err(format!("entry {name:?} has an empty path"));
+        return bad(format!("entry {name:?} has an empty path"));
     }
     Ok(out)
 }
@@ -115,7 +121,7 @@ pub fn extract(archive: &Path) -> Result<TempDir> {
             .name()
             .map_err(|e| bad(format!("entry {index}: {e}")))?
             .into_owned();
-        let relative = safe_relative_path(&name).map_err(&bad)?;
+        let relative = safe_relative_path(archive, &name)?;
         // The zip crate's own check, as a second line of defence.
         if entry.enclosed_name().is_none() {
             return Err(bad(format!("entry {name:?} escapes the archive directory")));
