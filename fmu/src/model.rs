@@ -33,10 +33,12 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+use corrugation::error::ResultExt;
 use corrugation::stability::{
     OperatingPoint, PreparedAnalysis, ShareScope, StabilityConfig, StabilityReport,
 };
 use corrugation::wheelset::resolve_wheel;
+use corrugation::{Error, Result as LibResult};
 use corrugation_fmi2::{Interface, Outcome, Values};
 
 pub use corrugation_fmi2::Value;
@@ -163,7 +165,7 @@ impl Model {
     }
 
     /// The configuration file's text, or `None` when `configFile` is empty.
-    fn config_file_text(&self) -> Result<Option<(PathBuf, String)>, String> {
+    fn config_file_text(&self) -> LibResult<Option<(PathBuf, String)>> {
         let path = variables()
             .iter()
             .find(|v| matches!(v.binding, Binding::ConfigFile))
@@ -177,21 +179,18 @@ impl Model {
         }
         let resolved = resolve_config_path(&path, self.resource_dir());
         let text = std::fs::read_to_string(&resolved)
-            .map_err(|e| format!("configFile {}: {e}", resolved.display()))?;
+            .map_err(|e| Error::InvalidInput(format!("configFile {}: {e}", resolved.display())))?;
         Ok(Some((resolved, text)))
     }
 
     /// The effective configuration: the file's (or the defaults), overridden by every
     /// parameter set through fmi2Set*; `events` hears where values came from.
-    pub fn effective_config(
-        &self,
-        events: &mut dyn FnMut(&str),
-    ) -> Result<StabilityConfig, String> {
+    pub fn effective_config(&self, events: &mut dyn FnMut(&str)) -> LibResult<StabilityConfig> {
         let base = match self.config_file_text()? {
             Some((path, text)) => {
                 events(&format!("configuration read from {}", path.display()));
                 StabilityConfig::from_toml_str(&text)
-                    .map_err(|e| format!("configFile {}: {e}", path.display()))?
+                    .with_context(|| format!("configFile {}", path.display()))?
             }
             None => default_config(),
         };
@@ -200,19 +199,18 @@ impl Model {
 
     /// Fixes the effective configuration (fmi2ExitInitializationMode) and writes it back into
     /// the parameters, so that they read back what the analysis uses.
-    pub fn freeze_parameters(&mut self, events: &mut dyn FnMut(&str)) -> Result<(), String> {
+    pub fn freeze_parameters(&mut self, events: &mut dyn FnMut(&str)) -> LibResult<()> {
         let mut config = self.effective_config(events)?;
+        let nul = |v: &Variable| Error::InvalidInput(format!("{}: a NUL character", v.name));
         for v in variables() {
             let value = match v.binding {
                 Binding::ConfigReal(field) => Value::Real(*field(&mut config)),
                 Binding::Fidelity => Value::Integer(fidelity_code(config.fidelity)),
-                Binding::ConfigString(field) => Value::String(
-                    CString::new(field(&mut config).as_str())
-                        .map_err(|_| format!("{}: a NUL character", v.name))?,
-                ),
+                Binding::ConfigString(field) => {
+                    Value::String(CString::new(field(&mut config).as_str()).map_err(|_| nul(v))?)
+                }
                 Binding::Wheel => Value::String(
-                    CString::new(config.wheelset.wheel.name.as_str())
-                        .map_err(|_| format!("{}: a NUL character", v.name))?,
+                    CString::new(config.wheelset.wheel.name.as_str()).map_err(|_| nul(v))?,
                 ),
                 _ => continue,
             };
@@ -224,7 +222,7 @@ impl Model {
 
     /// The configuration of the next analysis: the frozen one with the current μ after
     /// initialisation, the effective one during it.
-    fn current_config(&self, events: &mut dyn FnMut(&str)) -> Result<StabilityConfig, String> {
+    fn current_config(&self, events: &mut dyn FnMut(&str)) -> LibResult<StabilityConfig> {
         match &self.frozen {
             Some(frozen) => {
                 let mut config = frozen.clone();
@@ -242,7 +240,7 @@ impl Model {
     }
 
     /// The operating point of the current inputs, every input checked.
-    pub fn operating_point(&self, mu: f64) -> Result<OperatingPoint, String> {
+    pub fn operating_point(&self, mu: f64) -> LibResult<OperatingPoint> {
         let mut inputs = Vec::new();
         let mut positions_given = false;
         for v in variables() {
@@ -250,7 +248,7 @@ impl Model {
                 (Binding::Input(input), Value::Real(x)) => {
                     v.bounds
                         .check(*x)
-                        .map_err(|e| format!("{} = {e}", v.name))?;
+                        .map_err(|e| Error::InvalidInput(format!("{} = {e}", v.name)))?;
                     inputs.push((input, *x));
                 }
                 (Binding::PositionsGiven, Value::Integer(given)) => positions_given = *given == 1,
@@ -268,10 +266,7 @@ impl Model {
 
     /// Analyses the current inputs and writes the outputs; re-uses the cache as the module
     /// documentation says. On error the outputs keep their previous values.
-    pub fn update_outputs(
-        &mut self,
-        events: &mut dyn FnMut(&str),
-    ) -> Result<AnalysisOutcome, String> {
+    pub fn update_outputs(&mut self, events: &mut dyn FnMut(&str)) -> LibResult<AnalysisOutcome> {
         let config = self.current_config(events)?;
         let op = self.operating_point(config.mu)?;
         let point = AnalysedPoint { config, op };
@@ -336,11 +331,17 @@ impl Model {
 }
 
 /// The extra check of an Integer code: `fidelity` must be 0 or 1.
-fn check_code(v: &Variable, value: i32) -> Result<(), String> {
-    match v.binding {
-        Binding::Fidelity => fidelity_from_code(value).map(|_| ()),
-        _ => Ok(()),
+fn check_code(v: &Variable, value: i32) -> LibResult<()> {
+    if let Binding::Fidelity = v.binding {
+        fidelity_from_code(value)?;
     }
+    Ok(())
+}
+
+/// The FMU's edge: a library error as the reason logged with fmi2Error (its one-line
+/// message).
+fn logged(e: Error) -> String {
+    e.to_string()
 }
 
 /// The rules of use, for the HTML documentation.
@@ -413,7 +414,7 @@ impl corrugation_fmi2::Model for Model {
     }
 
     fn check_integer(&self, v: &Variable, value: i32) -> Result<(), String> {
-        check_code(v, value)
+        check_code(v, value).map_err(logged)
     }
 
     fn reset(&mut self) {
@@ -421,11 +422,11 @@ impl corrugation_fmi2::Model for Model {
     }
 
     fn freeze_parameters(&mut self, events: &mut dyn FnMut(&str)) -> Result<(), String> {
-        Model::freeze_parameters(self, events)
+        Model::freeze_parameters(self, events).map_err(logged)
     }
 
     fn update_outputs(&mut self, events: &mut dyn FnMut(&str)) -> Result<Outcome, String> {
-        Model::update_outputs(self, events)
+        Model::update_outputs(self, events).map_err(logged)
     }
 
     fn save(&self) -> Saved {
@@ -446,7 +447,7 @@ impl corrugation_fmi2::Model for Model {
         }
         self.frozen = if saved.refreeze {
             events("restoring a deserialised state: the configuration is derived again from the parameters");
-            Some(self.effective_config(events)?)
+            Some(self.effective_config(events).map_err(logged)?)
         } else {
             saved.frozen.clone()
         };
@@ -477,7 +478,7 @@ pub fn apply_parameters(
     mut config: StabilityConfig,
     set: &[(&Variable, &Value)],
     events: &mut dyn FnMut(&str),
-) -> Result<StabilityConfig, String> {
+) -> LibResult<StabilityConfig> {
     for (v, value) in set {
         match (v.binding, value) {
             (Binding::ConfigReal(field), Value::Real(x)) => *field(&mut config) = *x,
@@ -489,7 +490,7 @@ pub fn apply_parameters(
             }
             (Binding::Wheel, Value::String(text)) => {
                 config.wheelset.wheel = resolve_wheel(&text.to_string_lossy())
-                    .map_err(|e| format!("{}: {e}", v.name))?
+                    .map_err(|e| Error::InvalidInput(format!("{}: {e}", v.name)))?
             }
             _ => {}
         }

@@ -314,7 +314,7 @@ pub fn operating_point_from_inputs(
     value: impl Fn(Input) -> f64,
     positions_given: bool,
     mu: f64,
-) -> Result<OperatingPoint, String> {
+) -> corrugation::Result<OperatingPoint> {
     let wheel = |side: Side| {
         WheelPoint::from_degrees(
             side,
@@ -329,13 +329,14 @@ pub fn operating_point_from_inputs(
             positions_given.then(|| value(Input::WheelPosition(side))),
         )
     };
-    OperatingPoint {
+    let op = OperatingPoint {
         high: wheel(Side::High)?,
         low: wheel(Side::Low)?,
         speed_mps: value(Input::Speed),
         mu,
     }
-    .validated()
+    .validated()?;
+    Ok(op)
 }
 
 /// c of the least-damped mode at contact j (0 high, 1 low); 0 when the band holds no mode or

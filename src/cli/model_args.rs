@@ -55,15 +55,10 @@ pub fn load_config(
     wheel: Option<&str>,
     max_memory_gib: Option<f64>,
 ) -> Result<StabilityConfig, CliError> {
-    let in_file = |e: String| match path {
-        Some(path) => CliError(format!("{}: {e}", path.display())),
-        None => CliError(e),
-    };
     let mut config = match path {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-            StabilityConfig::parse_toml_str(&text).map_err(in_file)?
+            let text = std::fs::read_to_string(path).map_err(crate::Error::io("read", path))?;
+            StabilityConfig::parse_toml_str(&text).map_err(in_file(Some(path)))?
         }
         None => StabilityConfig::default(),
     };
@@ -80,6 +75,15 @@ pub fn load_config(
     if let Some(gib) = max_memory_gib {
         config.solver.max_memory_gib = Some(finite("--max-memory-gib", gib)?);
     }
-    config.validate().map_err(in_file)?;
+    config.validate().map_err(in_file(path))?;
     Ok(config)
+}
+
+/// For `map_err`: an error of the configuration, with the file's path in front when it came
+/// from `--config FILE` ([`crate::Error::context`]).
+fn in_file<E: Into<crate::Error>>(path: Option<&Path>) -> impl Fn(E) -> CliError + '_ {
+    move |e| match path {
+        Some(path) => e.into().context(path.display().to_string()).into(),
+        None => e.into().into(),
+    }
 }

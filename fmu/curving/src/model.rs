@@ -26,7 +26,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+use corrugation::error::ResultExt;
 use corrugation::stability::curving_point::wheel_point;
+use corrugation::{Error, Result as LibResult};
 use corrugation_fmi2::{Interface, Outcome, Value, Values};
 use corrugation_vehicle::curving::CurvingSolver;
 use corrugation_vehicle::report::{CurveReport, WheelsetReport};
@@ -81,7 +83,7 @@ pub fn resolve_vehicle_path(path: &str, resource_dir: Option<&Path>) -> PathBuf 
 }
 
 /// One wheelset's outputs from its report (`k` 0-based, for the error text).
-pub fn wheelset_point(w: &WheelsetReport, k: usize) -> Result<WheelsetPoint, String> {
+pub fn wheelset_point(w: &WheelsetReport, k: usize) -> LibResult<WheelsetPoint> {
     let side = |s: &str| format!("{s} (wheelset {})", k + 1);
     Ok(WheelsetPoint {
         high: wheel_point(&w.contacts.high, &side("high"))?,
@@ -102,7 +104,7 @@ impl Model {
     }
 
     /// The vehicle the parameters name, with `mu` applied when it was set.
-    pub fn effective_vehicle(&self, events: &mut dyn FnMut(&str)) -> Result<Vehicle, String> {
+    pub fn effective_vehicle(&self, events: &mut dyn FnMut(&str)) -> LibResult<Vehicle> {
         let spec = self
             .values
             .text(Self::vr(|b| matches!(b, Binding::Vehicle)));
@@ -111,37 +113,115 @@ impl Model {
         } else if spec.to_ascii_lowercase().ends_with(".toml") {
             let path = resolve_vehicle_path(&spec, self.resource_dir.as_deref());
             events(&format!("vehicle read from {}", path.display()));
-            Vehicle::from_toml_file(&path)
-                .map_err(|e| format!("vehicle {}: {e}", path.display()))?
+            Vehicle::from_toml_file(&path).with_context(|| format!("vehicle {}", path.display()))?
         } else {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "vehicle {spec:?}: neither the built-in {BUILTIN_VEHICLE:?} nor a .toml file"
-            ));
+            )));
         };
         let mu = Self::vr(|b| matches!(b, Binding::Mu));
         if self.values.user_set[mu as usize] {
             vehicle.contact.mu = self.values.real(mu);
         }
-        vehicle.validate().map_err(|e| format!("vehicle: {e}"))?;
+        vehicle.validate().context("vehicle")?;
         Ok(vehicle)
     }
 
     /// The curve of the current inputs, every input checked.
-    pub fn curve(&self) -> Result<Curve, String> {
+    pub fn curve(&self) -> LibResult<Curve> {
         let mut curve = start_curve();
         for v in variables() {
             match v.binding {
                 Binding::Curve(field) => {
                     let x = self.values.real(v.vr);
-                    v.bounds.check(x).map_err(|e| format!("{} = {e}", v.name))?;
+                    v.bounds
+                        .check(x)
+                        .map_err(|e| Error::InvalidInput(format!("{} = {e}", v.name)))?;
                     *field(&mut curve) = x;
                 }
                 Binding::Gauge => curve.gauge_m = self.values.real(v.vr),
                 _ => {}
             }
         }
-        curve.validate().map_err(|e| format!("curve: {e}"))?;
+        curve.validate().context("curve")?;
         Ok(curve)
+    }
+
+    /// Fixes the vehicle (fmi2ExitInitializationMode) and writes `mu` back.
+    fn freeze(&mut self, events: &mut dyn FnMut(&str)) -> LibResult<()> {
+        let vehicle = self.effective_vehicle(events)?;
+        let mu = Self::vr(|b| matches!(b, Binding::Mu));
+        self.values.values[mu as usize] = Value::Real(vehicle.contact.mu);
+        self.frozen = Some(vehicle);
+        Ok(())
+    }
+
+    /// Solves the curving of the current inputs and writes the outputs (unchanged inputs
+    /// keep them; the solver is built once per vehicle and gauge).
+    fn solve(&mut self, events: &mut dyn FnMut(&str)) -> LibResult<Outcome> {
+        let vehicle = match &self.frozen {
+            Some(v) => v.clone(),
+            None => self.effective_vehicle(events)?,
+        };
+        let curve = self.curve()?;
+        if self.analysed.as_ref() == Some(&(vehicle.clone(), curve)) {
+            events("inputs unchanged: outputs kept");
+            return Ok(Outcome::default());
+        }
+        let reusable = self
+            .solver
+            .as_ref()
+            .is_some_and(|s| s.vehicle == vehicle && s.gauge_m == curve.gauge_m);
+        if !reusable {
+            let built = Instant::now();
+            let solver = curving_solver(&vehicle, &curve).context("curving")?;
+            events(&format!(
+                "building the curving solver (contact geometry of the vehicle's profiles at the gauge): {:.1} ms",
+                built.elapsed().as_secs_f64() * 1e3
+            ));
+            self.solver = Some(Arc::new(PreparedSolver {
+                vehicle: vehicle.clone(),
+                gauge_m: curve.gauge_m,
+                solver,
+            }));
+        }
+        let prepared = self.solver.as_ref().expect("built above");
+        let start = Instant::now();
+        let solution = prepared.solver.solve(&curve).with_context(|| {
+            format!(
+                "curving at R {} m, cant {} m, v {} m/s",
+                curve.radius_m, curve.cant_m, curve.speed_mps
+            )
+        })?;
+        let report = CurveReport::new(&solution, FLANGE_ANGLE);
+        if report.wheelsets.len() != N_WHEELSETS {
+            return Err(Error::InvalidInput(format!(
+                "the curving report has {} wheelsets, the FMU {N_WHEELSETS}",
+                report.wheelsets.len()
+            )));
+        }
+        let points = report
+            .wheelsets
+            .iter()
+            .enumerate()
+            .map(|(k, w)| wheelset_point(w, k))
+            .collect::<LibResult<Vec<_>>>()?;
+        self.write_outputs(&points);
+        events(&format!(
+            "curving solved in {:.1} ms ({} Newton iterations, {} continuation steps): leading wheelset δ {:.2}° / {:.2}°, N {:.0} / {:.0} N",
+            start.elapsed().as_secs_f64() * 1e3,
+            report.newton_iterations,
+            report.continuation_steps,
+            points[0].high.contact_angle_rad.to_degrees(),
+            points[0].low.contact_angle_rad.to_degrees(),
+            points[0].high.normal_force.given().unwrap_or(0.0),
+            points[0].low.normal_force.given().unwrap_or(0.0),
+        ));
+        self.analysed = Some((vehicle, curve));
+        Ok(Outcome {
+            solved: true,
+            warnings: Vec::new(),
+        })
     }
 
     fn write_outputs(&mut self, points: &[WheelsetPoint]) {
@@ -158,6 +238,12 @@ impl Model {
             self.values.values[v.vr as usize] = value;
         }
     }
+}
+
+/// The FMU's edge: a library error as the reason logged with fmi2Error (its one-line
+/// message).
+fn logged(e: Error) -> String {
+    e.to_string()
 }
 
 /// The rules of use, for the HTML documentation.
@@ -233,77 +319,11 @@ impl corrugation_fmi2::Model for Model {
     }
 
     fn freeze_parameters(&mut self, events: &mut dyn FnMut(&str)) -> Result<(), String> {
-        let vehicle = self.effective_vehicle(events)?;
-        let mu = Self::vr(|b| matches!(b, Binding::Mu));
-        self.values.values[mu as usize] = Value::Real(vehicle.contact.mu);
-        self.frozen = Some(vehicle);
-        Ok(())
+        self.freeze(events).map_err(logged)
     }
 
     fn update_outputs(&mut self, events: &mut dyn FnMut(&str)) -> Result<Outcome, String> {
-        let vehicle = match &self.frozen {
-            Some(v) => v.clone(),
-            None => self.effective_vehicle(events)?,
-        };
-        let curve = self.curve()?;
-        if self.analysed.as_ref() == Some(&(vehicle.clone(), curve)) {
-            events("inputs unchanged: outputs kept");
-            return Ok(Outcome::default());
-        }
-        let reusable = self
-            .solver
-            .as_ref()
-            .is_some_and(|s| s.vehicle == vehicle && s.gauge_m == curve.gauge_m);
-        if !reusable {
-            let built = Instant::now();
-            let solver = curving_solver(&vehicle, &curve).map_err(|e| format!("curving: {e}"))?;
-            events(&format!(
-                "building the curving solver (contact geometry of the vehicle's profiles at the gauge): {:.1} ms",
-                built.elapsed().as_secs_f64() * 1e3
-            ));
-            self.solver = Some(Arc::new(PreparedSolver {
-                vehicle: vehicle.clone(),
-                gauge_m: curve.gauge_m,
-                solver,
-            }));
-        }
-        let prepared = self.solver.as_ref().expect("built above");
-        let start = Instant::now();
-        let solution = prepared.solver.solve(&curve).map_err(|e| {
-            format!(
-                "curving at R {} m, cant {} m, v {} m/s: {e}",
-                curve.radius_m, curve.cant_m, curve.speed_mps
-            )
-        })?;
-        let report = CurveReport::new(&solution, FLANGE_ANGLE);
-        if report.wheelsets.len() != N_WHEELSETS {
-            return Err(format!(
-                "the curving report has {} wheelsets, the FMU {N_WHEELSETS}",
-                report.wheelsets.len()
-            ));
-        }
-        let points = report
-            .wheelsets
-            .iter()
-            .enumerate()
-            .map(|(k, w)| wheelset_point(w, k))
-            .collect::<Result<Vec<_>, _>>()?;
-        self.write_outputs(&points);
-        events(&format!(
-            "curving solved in {:.1} ms ({} Newton iterations, {} continuation steps): leading wheelset δ {:.2}° / {:.2}°, N {:.0} / {:.0} N",
-            start.elapsed().as_secs_f64() * 1e3,
-            report.newton_iterations,
-            report.continuation_steps,
-            points[0].high.contact_angle_rad.to_degrees(),
-            points[0].low.contact_angle_rad.to_degrees(),
-            points[0].high.normal_force.given().unwrap_or(0.0),
-            points[0].low.normal_force.given().unwrap_or(0.0),
-        ));
-        self.analysed = Some((vehicle, curve));
-        Ok(Outcome {
-            solved: true,
-            warnings: Vec::new(),
-        })
+        self.solve(events).map_err(logged)
     }
 
     fn save(&self) -> Saved {
@@ -324,7 +344,7 @@ impl corrugation_fmi2::Model for Model {
             events(
                 "restoring a deserialised state: the vehicle is derived again from the parameters",
             );
-            Some(self.effective_vehicle(events)?)
+            Some(self.effective_vehicle(events).map_err(logged)?)
         } else {
             saved.frozen.clone()
         };
