@@ -554,7 +554,8 @@ fn parse_parameter_set_node(node: Node, file: &str) -> Result<ParameterSet> {
             let typed = elements(p)
                 .find(|t| t.tag_name().name() != "Annotations")
                 .ok_or_else(|| bad("no value element".into()))?;
-            let text = required(typed, "value").map_err(|e| bad(e.to_string()))?;
+            let text = required(typed, "value")
+                .with_context(|| format!("{file}: parameter \"{pname}\""))?;
             let invalid = |t: &str| bad(format!("value=\"{text}\" is not a valid {t}"));
             let (value, unit) = match typed.tag_name().name() {
                 "Real" => {
