@@ -2,18 +2,12 @@
 //! the rest analysed, exit status 1), the risk ranking, resume after a partial CSV (same
 //! bytes), a fingerprint mismatch and bad files (exit 2, one line, nothing written).
 
-#[path = "../../tests/common/mod.rs"]
-mod common;
+mod support;
+
+use support::{common, corrugation};
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn corrugation(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_corrugation"))
-        .args(args)
-        .output()
-        .expect("run corrugation")
-}
+use std::process::Output;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("corrugation-route-{}-{name}", std::process::id()));

@@ -4,20 +4,13 @@
 //! anywhere exits 2 with one line. The FMU route is compared with the in-process route in
 //! fmu/tests/run.rs, where cargo builds the FMU's cdylib for the test.
 
-#[path = "../../tests/common/mod.rs"]
-mod common;
+mod support;
+
+use support::{common, corrugation};
 
 use std::path::PathBuf;
-use std::process::Command;
 
 use serde_json::Value;
-
-fn corrugation(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_corrugation"))
-        .args(args)
-        .output()
-        .expect("run corrugation")
-}
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
     let path = std::env::temp_dir().join(format!("corrugation-run-{}-{name}", std::process::id()));

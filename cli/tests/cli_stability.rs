@@ -1,17 +1,9 @@
 //! `corrugation stability`: bad input exits 2 with one line before any solve; a small
 //! configuration runs end to end with the JSON contract keys (docs/contracts.md §7).
 
-#[path = "../../tests/common/mod.rs"]
-mod common;
+mod support;
 
-use std::process::Command;
-
-fn corrugation(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_corrugation"))
-        .args(args)
-        .output()
-        .expect("run corrugation")
-}
+use support::{common, corrugation};
 
 fn small_config() -> std::path::PathBuf {
     let path = std::env::temp_dir().join(format!("corrugation-small-{}.toml", std::process::id()));

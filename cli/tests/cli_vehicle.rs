@@ -1,14 +1,9 @@
 //! The `geometry` and `curve` commands: JSON contract keys (docs/contracts.md §7) and bad input giving
 //! exit status 2 with one line.
 
-use std::process::Command;
+mod support;
 
-fn corrugation(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_corrugation"))
-        .args(args)
-        .output()
-        .expect("run corrugation")
-}
+use support::corrugation;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = corrugation(args);

@@ -7,8 +7,9 @@
 //! The key numbers of the JSON report must be in the DOM, and screenshots of the 3-D canvas
 //! and of each plot alone (`#only=ID`) must not be blank (pixel statistics of the PNG).
 
-#[path = "../../tests/common/mod.rs"]
-mod common;
+mod support;
+
+use support::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -170,7 +171,7 @@ fn ink(image: &(Vec<u8>, u32, u32), region: (u32, u32)) -> (f64, bool) {
 }
 
 fn corrugation(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_corrugation"))
+    support::command()
         .env(
             "CORRUGATION_CACHE_DIR",
             std::env::temp_dir().join("corrugation-html-cache"),

@@ -2,8 +2,9 @@
 //! Cartesian order, resume after an interruption (byte-identical CSV), friction-only points on
 //! one model, the curving front end, and bad input (exit 2, one line).
 
-#[path = "../../tests/common/mod.rs"]
-mod common;
+mod support;
+
+use support::{common, corrugation};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -11,13 +12,6 @@ use std::time::{Duration, Instant};
 
 use corrugation::sweep::spec::{parse_range, parse_values, product_len, product_point};
 use corrugation::sweep::{parse_spec, parse_specs, Param};
-
-fn corrugation(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_corrugation"))
-        .args(args)
-        .output()
-        .expect("run corrugation")
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("corrugation-sweep-{}-{name}", std::process::id()));
