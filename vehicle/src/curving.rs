@@ -13,14 +13,25 @@
 //! (lateral) and g cos θ + a sin θ (normal), a = v²/R.
 //!
 //! Solution: Newton with a finite-difference Jacobian (block-wise: a wheelset's contacts only
-//! depend on its own unknowns), backtracking line search, and continuation in a parameter
-//! t ∈ [0, 2]: for t ≤ 1 curvature and cant are scaled by t at ten times the friction (nearly
-//! linear creep), for 1 < t ≤ 2 the friction falls geometrically to its real value. Steps are
-//! halved on failure; a failure at the smallest step is an error naming the worst residual.
+//! depend on its own unknowns), backtracking line search, and continuation in a parameter t:
+//! for t ≤ 1 curvature and cant are scaled by t (κ = t/R, cant t·h) at the friction times
+//! [`SolverSettings::friction_start`]; when that multiplier exceeds 1, the friction then falls
+//! geometrically to its real value over 1 < t ≤ 2. Steps are halved on failure; a failure at
+//! the smallest step is an error naming the worst residual, or, when both wheels on one side
+//! of a bogie have lost almost all their load on the way ([`WHEEL_LIFT_FRACTION`]), a
+//! [`VehicleError::WheelLift`]: the bogie tips over, the curve has no quasi-static equilibrium.
+//!
+//! The default continuation is at the real friction throughout (multiplier 1). Ten times the
+//! friction (the former default, for nearly linear creep) takes tight curves through
+//! unphysical states: with μ = 3–4 a flange contact at δ ≈ 50° has μ > tan δ (Nadal's climb
+//! condition), the leading wheelset rides up its flange as the friction is lowered, and the
+//! equilibrium branch turns back (its Jacobian singular) before the real friction is reached:
+//! at R 150 m that stopped 62 of 63 curves. At the real friction each stage t is a physical
+//! curve (radius R/t, cant t·h) and the path meets no such fold.
 
 use crate::error::{Result, VehicleError};
 use crate::loads::{axle_box_vertical, LoadInput};
-use crate::side::Sides;
+use crate::side::{Side, Sides};
 use crate::vehicle::{Curve, Vehicle};
 use crate::wheelset::{ContactModel, NormalContacts, Pose, WheelsetContacts};
 use nalgebra::{DMatrix, DVector};
@@ -33,6 +44,13 @@ const SCALE: [f64; WS] = [1e-3, 1e-3, 1e-3, 1e-4, 1e-3];
 const BODY_SCALE: [f64; 6] = [1e-3, 1e-3, 1e-3, 1e-3, 1e-2, 1e-3];
 /// Residual scale (N and N·m).
 const FORCE_SCALE: f64 = 1e3;
+/// A wheel whose load has fallen below this fraction of its static load (unloading
+/// ΔQ/Q0 ≥ 95 %) is taken as lifted off its rail. When the continuation fails with both wheels
+/// on one side of a bogie lifted, the bogie has no support on that side: it (and the car
+/// body on it) tips over the other rail, and the curve has no quasi-static equilibrium
+/// ([`VehicleError::WheelLift`]). One lifted wheel alone is solved on (its wheelset rides on
+/// the other wheel).
+pub const WHEEL_LIFT_FRACTION: f64 = 0.05;
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,7 +59,8 @@ pub struct SolverSettings {
     pub tolerance: f64,
     /// Newton iterations per continuation step.
     pub max_iterations: usize,
-    /// Friction multiplier at the start of the friction continuation.
+    /// Friction multiplier during the curvature continuation (t ≤ 1), lowered geometrically
+    /// to 1 over 1 < t ≤ 2; 1 (the default) continues at the real friction and ends at t = 1.
     pub friction_start: f64,
     /// Smallest continuation step.
     pub min_step: f64,
@@ -56,7 +75,7 @@ impl Default for SolverSettings {
         Self {
             tolerance: 1e-7,
             max_iterations: 40,
-            friction_start: 10.0,
+            friction_start: 1.0,
             min_step: 1.0 / 512.0,
             max_solve_seconds: 60.0,
         }
@@ -177,6 +196,40 @@ impl CurvingSolver {
             ],
             car_body: (u[24] * BODY_SCALE[4], u[25] * BODY_SCALE[5]),
         }
+    }
+
+    /// Inverse of [`Self::unpack`].
+    fn pack(&self, st: &CurvingState) -> DVector<f64> {
+        let mut u = DVector::zeros(N_UNKNOWNS);
+        for (j, w) in st.wheelsets.iter().enumerate() {
+            let o = WS * j;
+            u[o] = w.y / SCALE[0];
+            u[o + 1] = w.yaw / SCALE[1];
+            u[o + 2] = w.spin_excess / SCALE[2];
+            u[o + 3] = (w.centre_height - self.h0) / SCALE[3];
+            u[o + 4] = w.roll / SCALE[4];
+        }
+        let body = [
+            st.bogies[0].0,
+            st.bogies[0].1,
+            st.bogies[1].0,
+            st.bogies[1].1,
+            st.car_body.0,
+            st.car_body.1,
+        ];
+        for (k, (v, sc)) in body.iter().zip(BODY_SCALE).enumerate() {
+            u[20 + k] = v / sc;
+        }
+        u
+    }
+
+    /// The equilibrium residuals (N and N·m, in the order of [`residual_name`]) of `state` on
+    /// `curve` at the vehicle's friction: zero at a quasi-static equilibrium. For checking a
+    /// solution independently of the solver's convergence test.
+    pub fn equilibrium_residual(&self, state: &CurvingState, curve: &Curve) -> Result<Vec<f64>> {
+        curve.validate()?;
+        let (r, _) = self.residual(&self.pack(state), curve, self.vehicle.contact.mu)?;
+        Ok(r.iter().map(|v| v * FORCE_SCALE).collect())
     }
 
     /// Normal part and forces of one wheelset's contacts.
@@ -395,6 +448,57 @@ impl CurvingSolver {
         })
     }
 
+    /// The end of the continuation: 1, or 2 with a friction continuation.
+    fn t_end(&self) -> f64 {
+        if self.settings.friction_start > 1.0 {
+            2.0
+        } else {
+            1.0
+        }
+    }
+
+    /// A bogie tipping over in state `u` at continuation parameter `t`: both wheels on one
+    /// side of a bogie carry less than [`WHEEL_LIFT_FRACTION`] of `static_load_n`.
+    fn bogie_lift(
+        &self,
+        u: &DVector<f64>,
+        curve: &Curve,
+        t: f64,
+        static_load_n: f64,
+    ) -> Option<VehicleError> {
+        let (c, mu) = self.stage(curve, t);
+        let (_, evaluated) = self.residual(u, &c, mu).ok()?;
+        let load_n = |j: usize, side: Side| -> f64 {
+            // `+ 0.0`: an empty sum is −0.
+            evaluated[j]
+                .forces
+                .points
+                .iter()
+                .filter(|p| p.side == side)
+                .map(|p| p.normal_force)
+                .sum::<f64>()
+                + 0.0
+        };
+        for bogie in 0..2 {
+            for side in Side::BOTH {
+                let loads_n = [load_n(2 * bogie, side), load_n(2 * bogie + 1, side)];
+                if loads_n
+                    .iter()
+                    .all(|&q| q < WHEEL_LIFT_FRACTION * static_load_n)
+                {
+                    return Some(VehicleError::WheelLift {
+                        bogie: bogie + 1,
+                        side: format!("{side:?}").to_lowercase(),
+                        loads_n,
+                        static_load_n,
+                        curve_fraction: t.min(1.0),
+                    });
+                }
+            }
+        }
+        None
+    }
+
     /// Curve and friction at continuation parameter t ∈ [0, 2].
     fn stage(&self, curve: &Curve, t: f64) -> (Curve, f64) {
         let mu = self.vehicle.contact.mu;
@@ -443,7 +547,8 @@ impl CurvingSolver {
         u = u1;
         iterations += it;
         let start = std::time::Instant::now();
-        while t < 2.0 {
+        let t_end = self.t_end();
+        while t < t_end {
             if start.elapsed().as_secs_f64() > self.settings.max_solve_seconds {
                 return Err(VehicleError::NoConvergence {
                     solver: format!(
@@ -451,11 +556,11 @@ impl CurvingSolver {
                         self.settings.max_solve_seconds
                     ),
                     iterations,
-                    residual: "continuation parameter t (0–2)".into(),
+                    residual: format!("continuation parameter t (0–{t_end})"),
                     value: t,
                 });
             }
-            let tn = (t + dt).min(2.0);
+            let tn = (t + dt).min(t_end);
             let (c, mu) = self.stage(curve, tn);
             match self.newton(&u, &c, mu) {
                 Ok((un, it)) => {
@@ -468,7 +573,7 @@ impl CurvingSolver {
                 Err(e) => {
                     dt *= 0.5;
                     if dt < self.settings.min_step {
-                        return Err(e);
+                        return Err(self.bogie_lift(&u, curve, t, wheel_load).unwrap_or(e));
                     }
                 }
             }

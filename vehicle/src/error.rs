@@ -26,6 +26,22 @@ pub enum VehicleError {
         residual: String,
         value: f64,
     },
+    /// The curve has no quasi-static equilibrium: on the way from straight track to the curve
+    /// (radius R/t, cant t·h) both wheels on one side of a bogie lost almost all their load, so
+    /// the bogie tips over its other rail (the overturning limit).
+    #[error(
+        "no quasi-static equilibrium on this curve: both {side} wheels of bogie {bogie} lift off (loads {:.0} N and {:.0} N of {static_load_n:.0} N static at {:.1} % of the curve's curvature and cant); the bogie tips over",
+        loads_n[0],
+        loads_n[1],
+        curve_fraction * 100.0
+    )]
+    WheelLift {
+        bogie: usize,
+        side: String,
+        loads_n: [f64; 2],
+        static_load_n: f64,
+        curve_fraction: f64,
+    },
     /// A vehicle TOML file could not be read or parsed.
     #[error("vehicle file: {0}")]
     VehicleFile(String),
