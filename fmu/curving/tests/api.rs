@@ -200,7 +200,7 @@ fn bad_inputs_and_unsolvable_curves_are_errors_and_reset_recovers() {
     assert_eq!(inst.setup(), OK);
     assert_eq!(inst.enter(), OK);
     assert_eq!(inst.exit(), OK);
-    // R 30 m: the curving's Newton iteration does not converge.
+    // R 30 m at 70 km/h: past the overturning limit, the curving has no equilibrium.
     assert_eq!(inst.set_real("radius", 30.0), OK);
     assert_eq!(inst.step(0.0, 1.0), fmi2Status::Error);
     let error = inst.last_error();
@@ -208,7 +208,7 @@ fn bad_inputs_and_unsolvable_curves_are_errors_and_reset_recovers() {
         error.starts_with("fmi2DoStep: curving at R 30 m"),
         "{error}"
     );
-    assert!(error.contains("did not converge"), "{error}");
+    assert!(error.contains("no quasi-static equilibrium"), "{error}");
     assert_eq!(
         inst.step(0.0, 1.0),
         fmi2Status::Error,
