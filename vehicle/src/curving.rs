@@ -15,7 +15,7 @@
 //! Solution: Newton with a finite-difference Jacobian (block-wise: a wheelset's contacts only
 //! depend on its own unknowns), backtracking line search, and continuation in a parameter t:
 //! for t ≤ 1 curvature and cant are scaled by t (κ = t/R, cant t·h) at the friction times
-//! [`SolverSettings::friction_start`]; when that multiplier exceeds 1, the friction then falls
+//! [`SolverSettings::friction_start`]; when that multiplier is not 1, the friction then goes
 //! geometrically to its real value over 1 < t ≤ 2. Steps are halved on failure; a failure at
 //! the smallest step is an error naming the worst residual, or, when both wheels on one side
 //! of a bogie have lost almost all their load on the way ([`WHEEL_LIFT_FRACTION`]), a
@@ -59,7 +59,7 @@ pub struct SolverSettings {
     pub tolerance: f64,
     /// Newton iterations per continuation step.
     pub max_iterations: usize,
-    /// Friction multiplier during the curvature continuation (t ≤ 1), lowered geometrically
+    /// Friction multiplier during the curvature continuation (t ≤ 1), brought geometrically
     /// to 1 over 1 < t ≤ 2; 1 (the default) continues at the real friction and ends at t = 1.
     pub friction_start: f64,
     /// Smallest continuation step.
@@ -448,9 +448,10 @@ impl CurvingSolver {
         })
     }
 
-    /// The end of the continuation: 1, or 2 with a friction continuation.
+    /// The end of the continuation: 1, or 2 with a friction continuation (a multiplier other
+    /// than 1).
     fn t_end(&self) -> f64 {
-        if self.settings.friction_start > 1.0 {
+        if self.settings.friction_start != 1.0 {
             2.0
         } else {
             1.0
