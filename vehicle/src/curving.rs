@@ -22,7 +22,7 @@
 //! [`VehicleError::WheelLift`]: the bogie tips over, the curve has no quasi-static equilibrium.
 //!
 //! The default continuation is at the real friction throughout (multiplier 1). Ten times the
-//! friction (the former default, for nearly linear creep) takes tight curves through
+//! friction (nearly linear creep, an easier start) would take tight curves through
 //! unphysical states: with μ = 3–4 a flange contact at δ ≈ 50° has μ > tan δ (Nadal's climb
 //! condition), the leading wheelset rides up its flange as the friction is lowered, and the
 //! equilibrium branch turns back (its Jacobian singular) before the real friction is reached:
