@@ -249,9 +249,9 @@ pub fn report_and_library(
         op,
         solution,
         report: curving,
-    } = curve_operating_point(&vehicle, &curve, config.mu).map_err(CliError)?;
+    } = curve_operating_point(&vehicle, &curve, config.mu)?;
     seconds.insert("curving".to_string(), t.elapsed().as_secs_f64());
-    let contact_positions = check_contact_positions(&config, &op, &solution).map_err(CliError)?;
+    let contact_positions = check_contact_positions(&config, &op, &solution)?;
 
     let fmu = if args.in_process {
         None

@@ -31,6 +31,7 @@ use corrugation_vehicle::{curving_solver, FLANGE_ANGLE};
 
 use super::operating_point::{NormalForce, OperatingPoint, Sign, WheelPoint};
 use super::placement::ContactPlacement;
+use crate::error::{Error, Result, ResultExt};
 use crate::wheelset::Side;
 
 /// The principal contact of one wheel of a solved wheelset
@@ -39,32 +40,30 @@ fn principal<'a>(
     contacts: &'a WheelsetContacts,
     side: Side,
     wheel: &str,
-) -> Result<&'a ContactState, String> {
+) -> Result<&'a ContactState> {
     contacts
         .principal(side)
-        .ok_or_else(|| format!("the {wheel} has no contact point"))
+        .ok_or_else(|| Error::InvalidInput(format!("the {wheel} has no contact point")))
 }
 
 /// One wheel of the operating point from the contacts of a solved wheelset: δ, N, the
 /// saturation and the position on the wheel profile of the principal point; α and the signs
 /// from its creep force (`corrugation_vehicle::creep::CreepForce::traction_angle`,
 /// docs/contracts.md §3). `wheel` names the wheel in errors ("high wheel of wheelset 2").
-pub fn wheel_point(
-    contacts: &WheelsetContacts,
-    side: Side,
-    wheel: &str,
-) -> Result<WheelPoint, String> {
+pub fn wheel_point(contacts: &WheelsetContacts, side: Side, wheel: &str) -> Result<WheelPoint> {
     let contact = principal(contacts, side, wheel)?;
     let n = contact.normal_force;
     if !(n.is_finite() && n > 0.0) {
-        return Err(format!("the {wheel} has no contact (normal force {n} N)"));
+        return Err(Error::InvalidInput(format!(
+            "the {wheel} has no contact (normal force {n} N)"
+        )));
     }
     let (fx, fy) = (contact.creep.fx, contact.creep.fy);
     let delta = contact.point.contact_angle;
     if !(fx.is_finite() && fy.is_finite() && delta.is_finite()) {
-        return Err(format!(
+        return Err(Error::Internal(format!(
             "the {wheel}'s curving contact is not finite (δ {delta} rad, F {fx} / {fy} N)"
-        ));
+        )));
     }
     let saturation = contact.creep.saturation;
     Ok(WheelPoint {
@@ -115,13 +114,13 @@ pub fn check_contact_positions(
     config: &super::StabilityConfig,
     op: &OperatingPoint,
     solution: &CurvingSolution,
-) -> Result<[ContactPositionCheck; 2], String> {
+) -> Result<[ContactPositionCheck; 2]> {
     let leading = leading_contacts(solution)?;
     let by_angles = ContactPlacement::new(config)?
         .place([op.high.contact_angle_rad, op.low.contact_angle_rad])?;
     let check = |j: usize, side: Side| {
         let point = principal(leading, side, LEADING[j])?;
-        Ok::<_, String>(ContactPositionCheck {
+        Ok::<_, Error>(ContactPositionCheck {
             curving_wheel_position_mm: point.point.s_wheel * 1e3,
             model_wheel_position_mm: by_angles[j] * 1e3,
         })
@@ -130,11 +129,11 @@ pub fn check_contact_positions(
 }
 
 /// The contacts of the leading wheelset (wheelset 1) of a solution.
-fn leading_contacts(solution: &CurvingSolution) -> Result<&WheelsetContacts, String> {
+fn leading_contacts(solution: &CurvingSolution) -> Result<&WheelsetContacts> {
     solution
         .contacts
         .first()
-        .ok_or_else(|| "the curving solution has no wheelsets".to_string())
+        .ok_or_else(|| Error::Internal("the curving solution has no wheelsets".into()))
 }
 
 /// The leading wheelset's wheels as errors name them.
@@ -148,25 +147,21 @@ const LEADING: [&str; 2] = [
 pub fn operating_point_from_solution(
     solution: &CurvingSolution,
     mu: f64,
-) -> Result<OperatingPoint, String> {
+) -> Result<OperatingPoint> {
     let leading = leading_contacts(solution)?;
-    OperatingPoint {
+    let op = OperatingPoint {
         high: wheel_point(leading, Side::High, LEADING[0])?,
         low: wheel_point(leading, Side::Low, LEADING[1])?,
         speed_mps: solution.curve.speed_mps,
         mu,
-    }
-    .validated()
+    };
+    Ok(op.validated()?)
 }
 
 /// Solves the curving of `vehicle` on `curve` and returns the leading wheelset's operating
 /// point (at the stability model's μ `mu`), the solution it came from and its report.
-pub fn curve_operating_point(
-    vehicle: &Vehicle,
-    curve: &Curve,
-    mu: f64,
-) -> Result<CurvedPoint, String> {
-    let solver = curving_solver(vehicle, curve).map_err(|e| format!("curving: {e}"))?;
+pub fn curve_operating_point(vehicle: &Vehicle, curve: &Curve, mu: f64) -> Result<CurvedPoint> {
+    let solver = curving_solver(vehicle, curve).context("curving")?;
     operating_point_on(&solver, curve, mu)
 }
 
@@ -187,8 +182,8 @@ pub fn operating_point_on(
     solver: &corrugation_vehicle::curving::CurvingSolver,
     curve: &Curve,
     mu: f64,
-) -> Result<CurvedPoint, String> {
-    let solution = solver.solve(curve).map_err(|e| format!("curving: {e}"))?;
+) -> Result<CurvedPoint> {
+    let solution = solver.solve(curve).context("curving")?;
     let op = operating_point_from_solution(&solution, mu)?;
     let report = CurveReport::new(&solution, FLANGE_ANGLE);
     Ok(CurvedPoint {
@@ -269,8 +264,12 @@ mod tests {
         assert_eq!(longitudinal.traction_angle_rad.to_degrees(), 90.0);
         contacts.points[0].normal_force = 0.0;
         let e = wheel_point(&contacts, Side::Low, "low wheel").unwrap_err();
-        assert_eq!(e, "the low wheel has no contact (normal force 0 N)");
+        assert_eq!(
+            e.to_string(),
+            "the low wheel has no contact (normal force 0 N)"
+        );
+        assert!(matches!(e, Error::InvalidInput(_)), "{e:?}");
         let e = wheel_point(&contacts, Side::High, "high wheel").unwrap_err();
-        assert_eq!(e, "the high wheel has no contact point");
+        assert_eq!(e.to_string(), "the high wheel has no contact point");
     }
 }

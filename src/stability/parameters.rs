@@ -434,11 +434,13 @@ pub fn fidelity_code(fidelity: super::Fidelity) -> i32 {
 }
 
 /// The fidelity of a code of [`fidelity_code`].
-pub fn fidelity_from_code(code: i32) -> Result<super::Fidelity, String> {
+pub fn fidelity_from_code(code: i32) -> crate::Result<super::Fidelity> {
     match code {
         0 => Ok(super::Fidelity::Beam),
         1 => Ok(super::Fidelity::Solid),
-        _ => Err(format!("{code} must be 0 (beam) or 1 (solid)")),
+        _ => Err(crate::Error::InvalidInput(format!(
+            "{code} must be 0 (beam) or 1 (solid)"
+        ))),
     }
 }
 
