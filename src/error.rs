@@ -8,6 +8,7 @@
 
 use crate::eigen::matrix_market::MatrixMarketError;
 use crate::eigen::EigenError;
+use crate::fe::ModelError;
 use crate::fmi::FmiError;
 use corrugation_vehicle::VehicleError;
 use std::path::PathBuf;
@@ -56,6 +57,10 @@ pub enum Error {
     /// The vehicle's profiles, contact and curving.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
+    /// A finite-element model that cannot be built or assembled (a mesh, an element, a
+    /// wheel's drawing); the message names the item.
+    #[error(transparent)]
+    Model(#[from] ModelError),
     /// The FMI host.
     #[error(transparent)]
     Fmi(#[from] FmiError),

@@ -15,6 +15,7 @@ use faer::{c64, Mat, MatRef};
 use super::complex_modes::{frequency_hz, Companion};
 use super::low_rank_update::{Diagonalised, RigidCoupling, Selection};
 use super::real_schur::real_eigen;
+use crate::Error;
 
 /// Similarity residual ‖V⁻¹A₀V − D‖_max/max|d| above which the friction-free decomposition is
 /// not used at all. The error E = V⁻¹A₀V − D is not spread evenly: it sits in the rows and
@@ -137,8 +138,8 @@ impl FrictionFreeSpectrum {
         damping: MatRef<'_, f64>,
         stiffness: MatRef<'_, f64>,
         normals: &[Vec<f64>],
-    ) -> Result<FrictionFreeSpectrum, String> {
-        let companion = Companion::new(mass, damping, stiffness).map_err(|e| e.to_string())?;
+    ) -> crate::Result<FrictionFreeSpectrum> {
+        let companion = Companion::new(mass, damping, stiffness)?;
         let a0 = companion.matrix.as_ref();
         let n = companion.coordinates();
         let is_passive = passive_modes(a0, normals);
@@ -152,16 +153,17 @@ impl FrictionFreeSpectrum {
         };
         let (active, passive) = (states(false), states(true));
         if active.is_empty() {
-            return Err("no real mode takes part in the contacts".into());
+            return Err(Error::Solver(
+                "no real mode takes part in the contacts".into(),
+            ));
         }
-        let diagonal = Diagonalised::new(submatrix(a0, &active, &active).as_ref())
-            .map_err(|e| e.to_string())?;
+        let diagonal = Diagonalised::new(submatrix(a0, &active, &active).as_ref())?;
         let residual = diagonal.similarity_residual();
         if residual.is_nan() || residual > SIMILARITY_TOLERANCE {
-            return Err(format!(
+            return Err(Error::Solver(format!(
                 "the friction-free companion matrix diagonalises only to {:.1e}",
                 diagonal.similarity_residual()
-            ));
+            )));
         }
         let active_modes = active.len() / 2;
         let w = Mat::<f64>::from_fn(active.len(), normals.len(), |i, j| {
@@ -180,8 +182,7 @@ impl FrictionFreeSpectrum {
             let size = passive.len();
             let (values, vectors) = real_eigen(nalgebra::DMatrix::from_fn(size, size, |i, j| {
                 passive_block[(i, j)]
-            }))
-            .map_err(|e| e.to_string())?;
+            }))?;
             values.into_iter().zip(vectors).collect()
         };
         let modes = passive.len() / 2;
@@ -229,7 +230,7 @@ impl FrictionFreeSpectrum {
         stiffness: &[(usize, StiffnessTerm<'_>)],
         in_band: &dyn Fn(f64) -> bool,
         select: &dyn Fn(&[c64]) -> Vec<bool>,
-    ) -> Result<UpdatedSpectrum, String> {
+    ) -> crate::Result<UpdatedSpectrum> {
         let n = self.companion.coordinates();
         let active_modes = self.active.len() / 2;
         let passive_modes = self.passive.len() / 2;
@@ -260,7 +261,11 @@ impl FrictionFreeSpectrum {
                                 touched.push(p);
                             }
                         } else if !self.rigid[p] && reach > MOVED_PASSIVE_TOLERANCE * g_max {
-                            return Err("the moved contact point moves an elastic mode that was passive at the prepared one".into());
+                            return Err(Error::Solver(
+                                "the moved contact point moves an elastic mode that was \
+                                 passive at the prepared one"
+                                    .into(),
+                            ));
                         }
                     }
                     for (i, &state) in self.active[..active_modes].iter().enumerate() {
@@ -304,39 +309,36 @@ impl FrictionFreeSpectrum {
             .collect();
         let mut active_in_band = Vec::new();
         let mut wanted = Vec::new();
-        let updated = self
-            .diagonal
-            .update(
-                u.as_ref(),
-                w.as_ref(),
-                w_tilde.as_ref(),
-                rigid,
-                0..active_modes,
-                |values| {
-                    active_in_band = (0..values.len()).filter(|&k| band(&values[k])).collect();
-                    let all: Vec<c64> = active_in_band
+        let updated = self.diagonal.update(
+            u.as_ref(),
+            w.as_ref(),
+            w_tilde.as_ref(),
+            rigid,
+            0..active_modes,
+            |values| {
+                active_in_band = (0..values.len()).filter(|&k| band(&values[k])).collect();
+                let all: Vec<c64> = active_in_band
+                    .iter()
+                    .map(|&k| values[k])
+                    .chain(passive_in_band.iter().map(|&k| self.passive_modes[k].0))
+                    .collect();
+                wanted = select(&all);
+                Selection {
+                    vectors: active_in_band
                         .iter()
-                        .map(|&k| values[k])
-                        .chain(passive_in_band.iter().map(|&k| self.passive_modes[k].0))
-                        .collect();
-                    wanted = select(&all);
-                    Selection {
-                        vectors: active_in_band
-                            .iter()
-                            .zip(&wanted)
-                            .filter(|(_, w)| **w)
-                            .map(|(&k, _)| k)
-                            .collect(),
-                        checked: active_in_band.clone(),
-                    }
-                },
-            )
-            .map_err(|e| e.to_string())?;
+                        .zip(&wanted)
+                        .filter(|(_, w)| **w)
+                        .map(|(&k, _)| k)
+                        .collect(),
+                    checked: active_in_band.clone(),
+                }
+            },
+        )?;
         if let Some(l) = updated.rigid_values.iter().find(|l| band(l)) {
-            return Err(format!(
+            return Err(Error::Solver(format!(
                 "a rigid-body mode of the wheelset moved into the band ({:.1} Hz)",
                 frequency_hz(*l)
-            ));
+            )));
         }
         let lambdas: Vec<c64> = updated
             .vector_indices
@@ -409,7 +411,7 @@ impl FrictionFreeSpectrum {
         y: MatRef<'_, c64>,
         couplings: MatRef<'_, c64>,
         u_passive: MatRef<'_, f64>,
-    ) -> Result<Mat<c64>, String> {
+    ) -> crate::Result<Mat<c64>> {
         let modes = self.passive.len() / 2;
         let u_passive = Mat::<c64>::from_fn(u_passive.nrows(), u_passive.ncols(), |i, j| {
             c64::new(u_passive[(i, j)], 0.0)
@@ -424,10 +426,10 @@ impl FrictionFreeSpectrum {
                 let det = (lambda - b00) * (lambda - b11) - b01 * b10;
                 let x = ((lambda - b11) * rhs[(p, c)] + b01 * rhs[(v, c)]) / det;
                 if !x.is_finite() {
-                    return Err(format!(
+                    return Err(Error::Solver(format!(
                         "an eigenvalue at {:.3} Hz coincides with a passive mode",
                         lambda.im / (2.0 * std::f64::consts::PI)
-                    ));
+                    )));
                 }
                 out[(p, c)] = x;
             }

@@ -86,34 +86,41 @@ impl Default for RealModeSettings {
 impl RealModeSettings {
     /// Checks the convergence tolerances and the seed-independent counts: a NaN or negative
     /// tolerance would never be met and stall the extraction.
-    pub fn validate_tolerances(&self) -> Result<(), String> {
+    ///
+    /// Errors: [`crate::Error::OutOfRange`] naming the `solver.lanczos` key of a bad tolerance
+    /// or time limit, [`crate::Error::InvalidInput`] for inconsistent counts.
+    pub fn validate_tolerances(&self) -> crate::Result<()> {
         let tolerances = [
             ("ritz_tolerance", self.ritz_tolerance, 1e-3),
             ("residual_tolerance", self.residual_tolerance, 1e-2),
         ];
         for (name, value, largest) in tolerances {
             if !(value > 0.0 && value <= largest) {
-                return Err(format!(
-                    "solver.lanczos.{name} must be in (0, {largest:e}], got {value}"
-                ));
+                return Err(crate::Error::OutOfRange {
+                    parameter: format!("solver.lanczos.{name}"),
+                    requirement: format!("in (0, {largest:e}]"),
+                    value,
+                });
             }
         }
         let seconds = self.time_limit_seconds();
         if !(seconds.is_finite() && seconds > 0.0) {
-            return Err(format!(
-                "solver.lanczos.max_solve_seconds must be finite and > 0, got {seconds}"
-            ));
+            return Err(crate::Error::OutOfRange {
+                parameter: "solver.lanczos.max_solve_seconds".into(),
+                requirement: "finite and > 0".into(),
+                value: seconds,
+            });
         }
         if self.modes_per_shift == 0
             || self.max_lanczos_steps < 2
             || self.block_size == 0
             || self.block_size > self.max_lanczos_steps
         {
-            return Err(format!(
+            return Err(crate::Error::InvalidInput(format!(
                 "solver.lanczos needs modes_per_shift ≥ 1, max_lanczos_steps ≥ 2 and \
                  1 ≤ block_size ≤ max_lanczos_steps, got {}, {} and {}",
                 self.modes_per_shift, self.max_lanczos_steps, self.block_size
-            ));
+            )));
         }
         Ok(())
     }
@@ -455,7 +462,9 @@ fn validate(system: &SystemMatrices, settings: &RealModeSettings) -> Result<(), 
             max_frequency_hz: settings.max_frequency_hz,
         });
     }
-    settings.validate_tolerances().map_err(EigenError::Input)?;
+    settings
+        .validate_tolerances()
+        .map_err(|e| EigenError::Input(e.to_string()))?;
     let mass = &system.mass;
     let (col_ptr, row_idx, values) = (
         mass.symbolic().col_ptr(),

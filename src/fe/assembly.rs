@@ -15,6 +15,7 @@
 use faer::sparse::{SparseColMat, Triplet};
 
 use super::dofs::DofMap;
+use super::model::ModelError;
 use super::point::DofCombination;
 
 /// Which matrix a contribution goes to.
@@ -123,7 +124,7 @@ impl Assembler {
     }
 
     /// Builds the sparse matrices, summing duplicates.
-    pub fn finish(self) -> Result<SystemMatrices, String> {
+    pub fn finish(self) -> Result<SystemMatrices, ModelError> {
         let n = self.dofs.equation_count();
         let [mass, damping, stiffness, friction] = self.triplets;
         let zeros = |t: &[Triplet<usize, usize, f64>]| {
@@ -133,7 +134,7 @@ impl Assembler {
         };
         let build = |triplets: &[Triplet<usize, usize, f64>]| {
             SparseColMat::<usize, f64>::try_new_from_triplets(n, n, triplets)
-                .map_err(|e| format!("sparse assembly failed: {e:?}"))
+                .map_err(|e| ModelError(format!("sparse assembly failed: {e:?}")))
         };
         let mass_pattern = zeros(&mass);
         let mut mass_on_union = mass;
@@ -145,7 +146,9 @@ impl Assembler {
         if mass.symbolic().col_ptr() != stiffness.symbolic().col_ptr()
             || mass.symbolic().row_idx() != stiffness.symbolic().row_idx()
         {
-            return Err("internal: M and K were not assembled on one sparsity pattern".into());
+            return Err(ModelError(
+                "internal: M and K were not assembled on one sparsity pattern".into(),
+            ));
         }
         Ok(SystemMatrices {
             mass,

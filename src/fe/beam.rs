@@ -96,7 +96,9 @@ impl BeamSection {
 
     /// Checks that A, I_y, I_z and J are finite and > 0, and the shear areas are > 0 (finite,
     /// or +∞ for a shear-rigid plane).
-    pub fn validate(&self) -> Result<(), String> {
+    ///
+    /// Errors: [`crate::Error::OutOfRange`] naming the first bad property.
+    pub fn validate(&self) -> crate::Result<()> {
         let finite = [
             ("area_m2", self.area_m2),
             ("iy_m4", self.iy_m4),
@@ -105,9 +107,11 @@ impl BeamSection {
         ];
         for (name, v) in finite {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "beam section {name} must be finite and > 0, got {v}"
-                ));
+                return Err(crate::Error::OutOfRange {
+                    parameter: format!("beam section {name}"),
+                    requirement: "finite and > 0".into(),
+                    value: v,
+                });
             }
         }
         for (name, v) in [
@@ -115,9 +119,11 @@ impl BeamSection {
             ("shear_area_z_m2", self.shear_area_z_m2),
         ] {
             if v.is_nan() || v <= 0.0 {
-                return Err(format!(
-                    "beam section {name} must be > 0 (or +inf for no shear deformation), got {v}"
-                ));
+                return Err(crate::Error::OutOfRange {
+                    parameter: format!("beam section {name}"),
+                    requirement: "> 0 (or +inf for no shear deformation)".into(),
+                    value: v,
+                });
             }
         }
         Ok(())
@@ -258,7 +264,9 @@ pub fn timoshenko_beam_matrices(
     section: &BeamSection,
     material: &Material,
 ) -> Result<(Matrix12, Matrix12), ElementError> {
-    section.validate().map_err(ElementError)?;
+    section
+        .validate()
+        .map_err(|e| ElementError(e.to_string()))?;
     material
         .validate()
         .map_err(|e| ElementError(format!("beam material: {e}")))?;

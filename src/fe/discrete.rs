@@ -14,6 +14,7 @@
 //! K_f += coefficient · h gᵀ with h = t·(u_a − u_b) the tangential functional, g the normal one.
 
 use super::point::{relative_along, AttachmentPoint, DofCombination};
+use crate::Error;
 
 /// A spring and a dashpot in parallel along one direction, between two points or to ground.
 #[derive(Debug, Clone)]
@@ -68,17 +69,21 @@ pub struct FrictionCoupling {
 }
 
 /// Normalises a direction, rejecting zero or non-finite vectors.
-pub fn unit(direction: [f64; 3]) -> Result<[f64; 3], String> {
+///
+/// Errors: [`Error::InvalidInput`] for a zero or non-finite direction.
+pub fn unit(direction: [f64; 3]) -> crate::Result<[f64; 3]> {
     let norm = direction.iter().map(|d| d * d).sum::<f64>().sqrt();
     if !(norm.is_finite() && norm > 0.0) {
-        return Err(format!("direction {direction:?} is zero or not finite"));
+        return Err(Error::InvalidInput(format!(
+            "direction {direction:?} is zero or not finite"
+        )));
     }
     Ok(direction.map(|d| d / norm))
 }
 
 impl SpringDashpot {
     /// The functional g = d · (u_a − u_b) with d normalised.
-    pub fn functional(&self) -> Result<DofCombination, String> {
+    pub fn functional(&self) -> crate::Result<DofCombination> {
         Ok(relative_along(
             &self.a,
             self.b.as_ref(),
@@ -89,7 +94,7 @@ impl SpringDashpot {
 
 impl FrictionCoupling {
     /// The functionals (h, g) of K_f += coefficient · h gᵀ.
-    pub fn functionals(&self) -> Result<(DofCombination, DofCombination), String> {
+    pub fn functionals(&self) -> crate::Result<(DofCombination, DofCombination)> {
         Ok((
             relative_along(&self.force_a, self.force_b.as_ref(), unit(self.tangent)?),
             relative_along(&self.normal_a, self.normal_b.as_ref(), unit(self.normal)?),

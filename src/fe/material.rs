@@ -2,6 +2,8 @@
 
 use nalgebra::SMatrix;
 
+use crate::Error;
+
 /// Linear isotropic elastic material, SI units. In a configuration, missing keys keep the
 /// paper's steel and unknown keys are errors, like every other table.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -35,22 +37,28 @@ impl Material {
     }
 
     /// Checks that E > 0, ρ > 0 and −1 < ν < 0.5, all finite.
-    pub fn validate(&self) -> Result<(), String> {
+    ///
+    /// Errors: [`Error::InvalidInput`] naming the first bad value and its unit.
+    pub fn validate(&self) -> crate::Result<()> {
         let Material {
             youngs_modulus_pa: e,
             poisson_ratio: nu,
             density_kg_m3: rho,
         } = *self;
         if !(e.is_finite() && e > 0.0) {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "Young's modulus must be finite and > 0, got {e} Pa"
-            ));
+            )));
         }
         if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
-            return Err(format!("Poisson's ratio must lie in (-1, 0.5), got {nu}"));
+            return Err(Error::InvalidInput(format!(
+                "Poisson's ratio must lie in (-1, 0.5), got {nu}"
+            )));
         }
         if !(rho.is_finite() && rho > 0.0) {
-            return Err(format!("density must be finite and > 0, got {rho} kg/m³"));
+            return Err(Error::InvalidInput(format!(
+                "density must be finite and > 0, got {rho} kg/m³"
+            )));
         }
         Ok(())
     }

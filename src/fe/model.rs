@@ -12,7 +12,7 @@ use super::discrete::{FrictionCoupling, PointMass, RotaryInertia, SpringDashpot}
 use super::dofs::{DofMap, NodeKind};
 use super::hex8::{
     hex8_consistent_mass, hex8_lumped_mass, hex8_natural_coordinates, hex8_shape_functions,
-    hex8_stiffness, HexFormulation,
+    hex8_stiffness, ElementError, HexFormulation,
 };
 use super::material::Material;
 use super::point::{AttachmentPoint, PointError};
@@ -323,19 +323,24 @@ impl Model {
                 &g,
             );
         }
-        asm.finish().map_err(ModelError)
+        asm.finish()
     }
 
-    fn element_dofs(dofs: &DofMap, nodes: &[usize], per_node: usize) -> Result<Vec<usize>, String> {
+    fn element_dofs(
+        dofs: &DofMap,
+        nodes: &[usize],
+        per_node: usize,
+    ) -> Result<Vec<usize>, ElementError> {
         let mut out = Vec::with_capacity(nodes.len() * per_node);
         for &node in nodes {
             if node >= dofs.node_count() {
-                return Err(format!("node {node} does not exist"));
+                return Err(ElementError(format!("node {node} does not exist")));
             }
             for c in 0..per_node {
                 out.push(
-                    dofs.dof(node, c)
-                        .ok_or_else(|| format!("node {node} lacks DOF component {c}"))?,
+                    dofs.dof(node, c).ok_or_else(|| {
+                        ElementError(format!("node {node} lacks DOF component {c}"))
+                    })?,
                 );
             }
         }
@@ -347,28 +352,34 @@ impl Model {
         asm: &mut Assembler,
         dofs: &DofMap,
         hex: &Hexahedron,
-    ) -> Result<(), String> {
+    ) -> Result<(), ElementError> {
         let element_dofs = Self::element_dofs(dofs, &hex.nodes, 3)?;
         let coords = hex.nodes.map(|n| self.positions[n]);
-        hex.material.validate()?;
-        let k =
-            hex8_stiffness(&coords, &hex.material, hex.formulation).map_err(|e| e.to_string())?;
+        hex.material
+            .validate()
+            .map_err(|e| ElementError(e.to_string()))?;
+        let k = hex8_stiffness(&coords, &hex.material, hex.formulation)?;
         let m = match hex.mass {
             MassKind::Consistent => hex8_consistent_mass(&coords, &hex.material),
             MassKind::Lumped => hex8_lumped_mass(&coords, &hex.material),
-        }
-        .map_err(|e| e.to_string())?;
+        }?;
         add_dense(asm, Target::Stiffness, &element_dofs, &k);
         add_dense(asm, Target::Mass, &element_dofs, &m);
         Ok(())
     }
 
-    fn assemble_beam(&self, asm: &mut Assembler, dofs: &DofMap, beam: &Beam) -> Result<(), String> {
+    fn assemble_beam(
+        &self,
+        asm: &mut Assembler,
+        dofs: &DofMap,
+        beam: &Beam,
+    ) -> Result<(), ElementError> {
         let element_dofs = Self::element_dofs(dofs, &beam.nodes, 6)?;
-        beam.material.validate()?;
+        beam.material
+            .validate()
+            .map_err(|e| ElementError(e.to_string()))?;
         let [a, b] = beam.nodes.map(|n| self.positions[n]);
-        let (k, m) = timoshenko_beam_matrices(a, b, beam.up, &beam.section, &beam.material)
-            .map_err(|e| e.to_string())?;
+        let (k, m) = timoshenko_beam_matrices(a, b, beam.up, &beam.section, &beam.material)?;
         add_dense(asm, Target::Stiffness, &element_dofs, &k);
         add_dense(asm, Target::Mass, &element_dofs, &m);
         Ok(())

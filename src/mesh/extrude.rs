@@ -112,18 +112,18 @@ impl Patch {
 
     /// Grid points (i fastest, (n_u + 1)(n_v + 1) of them) and, per point, the side labels that
     /// apply to it. Boundary points are the resampled sides themselves.
-    fn grid(&self) -> Result<PatchGrid, String> {
+    fn grid(&self) -> Result<PatchGrid, ModelError> {
         let (nu, nv) = (self.bottom.divisions, self.left.divisions);
         if nu == 0 || nv == 0 || self.top.divisions != nu || self.right.divisions != nv {
-            return Err(format!(
+            return Err(ModelError(format!(
                 "patch divisions must be ≥ 1 and equal on opposite sides, got bottom {}, top {}, \
                  left {}, right {}",
                 nu, self.top.divisions, nv, self.right.divisions
-            ));
+            )));
         }
         let sides = [&self.bottom, &self.right, &self.top, &self.left];
         if sides.iter().any(|s| s.points.len() < 2) {
-            return Err("a patch side needs at least two points".into());
+            return Err(ModelError("a patch side needs at least two points".into()));
         }
         let b = resample(&self.bottom.points, nu);
         let t = resample(&self.top.points, nu);
@@ -131,11 +131,11 @@ impl Patch {
         let r = resample(&self.right.points, nv);
         let close = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-9;
         if !(close(b[0], l[0]) && close(b[nu], r[0]) && close(t[0], l[nv]) && close(t[nu], r[nv])) {
-            return Err(format!(
+            return Err(ModelError(format!(
                 "patch sides do not meet at the corners: bottom {:?}→{:?}, top {:?}→{:?}, \
                  left {:?}→{:?}, right {:?}→{:?}",
                 b[0], b[nu], t[0], t[nu], l[0], l[nv], r[0], r[nv]
-            ));
+            )));
         }
         let mut points = Vec::with_capacity((nu + 1) * (nv + 1));
         let mut labels = Vec::with_capacity(points.capacity());
@@ -194,7 +194,7 @@ impl SectionMesh {
     ///
     /// Errors: bad divisions, sides that do not meet, or a quad that is not strictly convex and
     /// counterclockwise at every corner (would give a non-positive hexahedron Jacobian).
-    pub fn from_patches(patches: &[Patch]) -> Result<SectionMesh, String> {
+    pub fn from_patches(patches: &[Patch]) -> Result<SectionMesh, ModelError> {
         let mut mesh = SectionMesh {
             points: Vec::new(),
             quads: Vec::new(),
@@ -202,7 +202,9 @@ impl SectionMesh {
         };
         let mut boundary: Vec<usize> = Vec::new();
         for (p, patch) in patches.iter().enumerate() {
-            let (nu, nv, points, labels) = patch.grid().map_err(|e| format!("patch {p}: {e}"))?;
+            let (nu, nv, points, labels) = patch
+                .grid()
+                .map_err(|e| ModelError(format!("patch {p}: {e}")))?;
             let mut ids = Vec::with_capacity(points.len());
             for (g, (point, labels)) in points.into_iter().zip(labels).enumerate() {
                 let (i, j) = (g % (nu + 1), g / (nu + 1));
@@ -243,9 +245,9 @@ impl SectionMesh {
                     [quad[c], quad[(c + 1) % 4], quad[(c + 3) % 4]].map(|n| mesh.points[n]);
                 let cross = (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]);
                 if cross <= 0.0 {
-                    return Err(format!(
+                    return Err(ModelError(format!(
                         "quad {q} is inverted or not convex at corner {c} ({a:?})"
-                    ));
+                    )));
                 }
             }
         }

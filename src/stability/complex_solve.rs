@@ -128,8 +128,9 @@ pub struct ReducedSystem {
 #[derive(Debug)]
 pub struct ComplexSolver {
     system: ReducedSystem,
-    method: ComplexModeMethod,
-    update: Result<FrictionFreeSpectrum, String>,
+    /// The friction-free spectrum of the low-rank update, or why it could not be prepared;
+    /// `None` when dense solves were requested.
+    update: Option<crate::Result<FrictionFreeSpectrum>>,
 }
 
 /// Every contact's rank-one stiffness terms, each with the index of its contact.
@@ -153,19 +154,15 @@ impl ComplexSolver {
     /// diagonalises the friction-free companion matrix (one dense solve).
     pub fn new(system: ReducedSystem, method: ComplexModeMethod) -> ComplexSolver {
         let update = match method {
-            ComplexModeMethod::Dense => Err("dense solves requested".to_string()),
-            ComplexModeMethod::LowRankUpdate => FrictionFreeSpectrum::new(
+            ComplexModeMethod::Dense => None,
+            ComplexModeMethod::LowRankUpdate => Some(FrictionFreeSpectrum::new(
                 system.mass.as_ref(),
                 system.damping.as_ref(),
                 system.stiffness.as_ref(),
                 &system.normals,
-            ),
+            )),
         };
-        ComplexSolver {
-            system,
-            method,
-            update,
-        }
+        ComplexSolver { system, update }
     }
 
     /// The same system solved by `method`.
@@ -180,10 +177,10 @@ impl ComplexSolver {
         terms: &[ContactTerm<'_>],
         band_hz: (f64, f64),
         select: VectorSelection<'_>,
-    ) -> Result<ComplexSolution, String> {
+    ) -> crate::Result<ComplexSolution> {
         let in_band = |f: f64| f >= band_hz.0 && f <= band_hz.1;
-        let fallback = match (&self.update, self.method) {
-            (Ok(spectrum), _) => {
+        let fallback = match &self.update {
+            Some(Ok(spectrum)) => {
                 let stiffness = stiffness_terms(terms, &self.system);
                 match spectrum.solve(&stiffness, &in_band, select) {
                     Ok(updated) => {
@@ -198,11 +195,11 @@ impl ComplexSolver {
                             warnings: Vec::new(),
                         })
                     }
-                    Err(reason) => Some(reason),
+                    Err(reason) => Some(reason.to_string()),
                 }
             }
-            (Err(_), ComplexModeMethod::Dense) => None,
-            (Err(reason), ComplexModeMethod::LowRankUpdate) => Some(reason.clone()),
+            Some(Err(reason)) => Some(reason.to_string()),
+            None => None,
         };
         let system = &self.system;
         let mut k_total = system.stiffness.clone();
@@ -218,8 +215,7 @@ impl ComplexSolver {
             system.mass.as_ref(),
             system.damping.as_ref(),
             k_total.as_ref(),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         let warnings = fallback
             .iter()
             .map(|reason| {

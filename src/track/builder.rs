@@ -195,7 +195,7 @@ pub fn build_track(
     rail_model: RailModel,
     mesh: &RailMesh,
 ) -> Result<Track, ModelError> {
-    params.validate().map_err(ModelError)?;
+    params.validate().map_err(|e| ModelError(e.to_string()))?;
     mesh.validate()?;
     let half = 0.5 * params.track_length_m;
     let sleeper_x = params.sleeper_positions_m();
@@ -211,10 +211,9 @@ pub fn build_track(
         &sleeper_x,
     );
     let section = match rail_model {
-        RailModel::Solid => Some(
-            SectionMesh::from_patches(&chn60_patches(mesh.section_element_m))
-                .map_err(ModelError)?,
-        ),
+        RailModel::Solid => Some(SectionMesh::from_patches(&chn60_patches(
+            mesh.section_element_m,
+        ))?),
         RailModel::Beam => None,
     };
     let rails = [Side::High, Side::Low]

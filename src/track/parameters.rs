@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::fe::Material;
+use crate::Error;
 
 /// The track below the wheelset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -122,7 +123,11 @@ impl TrackParameters {
     }
 
     /// Checks every value, naming the first bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    ///
+    /// Errors: [`Error::OutOfRange`] for a stiffness, damping or dimension that is not finite
+    /// and positive (non-negative); [`Error::InvalidInput`] for the inclination, the support
+    /// points, a track too short for its sleepers or a bad rail material.
+    pub fn validate(&self) -> crate::Result<()> {
         let positive = [
             ("track_length_m", self.track_length_m),
             ("sleeper_spacing_m", self.sleeper_spacing_m),
@@ -138,9 +143,11 @@ impl TrackParameters {
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!(
-                    "track parameter {name} must be finite and > 0, got {value}"
-                ));
+                return Err(Error::OutOfRange {
+                    parameter: format!("track parameter {name}"),
+                    requirement: "finite and > 0".into(),
+                    value,
+                });
             }
         }
         let non_negative = [
@@ -153,22 +160,28 @@ impl TrackParameters {
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(format!(
-                    "track parameter {name} must be finite and ≥ 0, got {value}"
-                ));
+                return Err(Error::OutOfRange {
+                    parameter: format!("track parameter {name}"),
+                    requirement: "finite and ≥ 0".into(),
+                    value,
+                });
             }
         }
         if self.rail_inclination_one_in_n != 0.0 && self.rail_inclination_one_in_n < 1.0 {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "rail_inclination is N of 1:N (≥ 1, or 0), got {}",
                 self.rail_inclination_one_in_n
-            ));
+            )));
         }
         if self.support_points_per_sleeper == 0 {
-            return Err("support_points_per_sleeper must be ≥ 1".into());
+            return Err(Error::InvalidInput(
+                "support_points_per_sleeper must be ≥ 1".into(),
+            ));
         }
         if self.sleeper_spacing_m > 0.5 * self.track_length_m {
-            return Err("the track must be longer than two sleeper spacings".into());
+            return Err(Error::InvalidInput(
+                "the track must be longer than two sleeper spacings".into(),
+            ));
         }
         self.rail_material.validate()
     }

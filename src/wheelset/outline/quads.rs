@@ -8,6 +8,7 @@ use spade::{
 };
 
 use super::{dist, orient, segment_distance};
+use crate::fe::ModelError;
 use crate::wheelset::SectionMesh;
 
 /// Nodes (a, r) and counterclockwise triangles.
@@ -19,7 +20,7 @@ const MIN_ANGLE_DEG: f64 = 25.0;
 /// Constrained Delaunay triangulation of a simple counterclockwise polygon, edges divided
 /// into pieces ≤ `side`, refined to a minimum angle of [`MIN_ANGLE_DEG`] and an area ≤
 /// √3/4 · side². Returns the nodes and the counterclockwise triangles inside the polygon.
-pub(super) fn triangulate(poly: &[[f64; 2]], side: f64) -> Result<Triangulation2, String> {
+pub(super) fn triangulate(poly: &[[f64; 2]], side: f64) -> Result<Triangulation2, ModelError> {
     let n = poly.len();
     let mut boundary: Vec<Point2<f64>> = Vec::new();
     for i in 0..n {
@@ -35,9 +36,9 @@ pub(super) fn triangulate(poly: &[[f64; 2]], side: f64) -> Result<Triangulation2
     let mut conflicts = 0;
     let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
         ConstrainedDelaunayTriangulation::try_bulk_load_cdt(boundary, edges, |_| conflicts += 1)
-            .map_err(|e| format!("triangulation failed: {e:?}"))?;
+            .map_err(|e| ModelError(format!("triangulation failed: {e:?}")))?;
     if conflicts > 0 || cdt.num_vertices() != m {
-        return Err(format!("{conflicts} boundary edges conflict"));
+        return Err(ModelError(format!("{conflicts} boundary edges conflict")));
     }
     let params = RefinementParameters::<f64>::new()
         .exclude_outer_faces(true)
@@ -46,7 +47,7 @@ pub(super) fn triangulate(poly: &[[f64; 2]], side: f64) -> Result<Triangulation2
         .with_max_additional_vertices(100 * m + 100_000);
     let result = cdt.refine(params);
     if !result.refinement_complete {
-        return Err("the quality refinement did not finish".into());
+        return Err(ModelError("the quality refinement did not finish".into()));
     }
     let excluded: std::collections::HashSet<_> = result.excluded_faces.into_iter().collect();
     let nodes: Vec<[f64; 2]> = cdt
