@@ -92,14 +92,14 @@ proptest! {
             })
             .collect();
         if let Err(e) = StabilityConfig::from_toml_str(&text) {
-            prop_assert!(one_line(&e), "{text:?}: {e}");
+            prop_assert!(one_line(&e.to_string()), "{text:?}: {e}");
         }
     }
 
     #[test]
     fn arbitrary_text_is_no_configuration_panic(text in "\\PC{0,200}") {
         if let Err(e) = StabilityConfig::from_toml_str(&text) {
-            prop_assert!(one_line(&e), "{text:?}: {e}");
+            prop_assert!(one_line(&e.to_string()), "{text:?}: {e}");
         }
     }
 

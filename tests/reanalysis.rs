@@ -171,7 +171,9 @@ fn complex_mode_method_is_a_solver_setting() {
     let config = StabilityConfig::from_toml_str(&text).expect("dense is a method");
     assert_eq!(config.solver.complex_modes, ComplexModeMethod::Dense);
     text = String::from("[solver]\ncomplex_modes = \"qr\"\n");
-    let error = StabilityConfig::from_toml_str(&text).expect_err("qr is not a method");
+    let error = StabilityConfig::from_toml_str(&text)
+        .expect_err("qr is not a method")
+        .to_string();
     assert!(
         error.contains("complex_modes") || error.contains("qr"),
         "{error}"
@@ -325,7 +327,7 @@ fn contact_angle_changes_on_the_contact_nodes_match_the_dense_solve_and_a_rebuil
     let error = prepared
         .analyse(&moved.with_mu(config.mu))
         .expect_err("contact moved off its nodes");
-    assert!(error.contains("mesh nodes"), "{error}");
+    assert!(error.to_string().contains("mesh nodes"), "{error}");
     // The same basis solved densely.
     let dense = prepared.with_complex_method(ComplexModeMethod::Dense);
     for (op, fast) in cases.iter().zip(&fast_reports) {

@@ -122,18 +122,23 @@ fn bad_operating_points_are_errors() {
 
 #[test]
 fn configuration_errors_name_the_line_and_the_reason() {
-    let duplicate = StabilityConfig::from_toml_str("[track]\nKRV = 1e8\nKRV = 2e8\n").unwrap_err();
+    let duplicate = StabilityConfig::from_toml_str("[track]\nKRV = 1e8\nKRV = 2e8\n")
+        .unwrap_err()
+        .to_string();
     assert!(
         duplicate.contains("line 3") && duplicate.contains("duplicate"),
         "{duplicate}"
     );
-    let material = StabilityConfig::from_toml_str("[wheelset.material]\ncolour = 1\n").unwrap_err();
+    let material = StabilityConfig::from_toml_str("[wheelset.material]\ncolour = 1\n")
+        .unwrap_err()
+        .to_string();
     assert!(material.contains("colour"), "{material}");
     let partial = StabilityConfig::from_toml_str("[wheelset.material]\ndensity_kg_m3 = 7850.0\n")
         .expect("a partial material table keeps the other defaults");
     assert_eq!(partial.wheelset.material.poisson_ratio, 0.3);
     // The tread is the contact's wheel profile, not a configuration key (issue 18).
     let tread = StabilityConfig::from_toml_str("[wheelset.wheel.tread]\npoints = [[0.0, 0.0]]\n")
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
     assert!(tread.contains("unknown field `tread`"), "{tread}");
 }

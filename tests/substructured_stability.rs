@@ -224,7 +224,13 @@ fn substructures_need_a_track_long_enough_to_cut() {
         &mut |_| {},
     )
     .unwrap_err();
-    assert!(error.contains("too short"), "{error}");
+    assert!(error.to_string().contains("too short"), "{error}");
+    assert!(
+        matches!(error, corrugation::Error::InvalidInput(_)),
+        "{error:?}"
+    );
     config.solver.substructures.bays = 0;
-    assert!(config.validate().unwrap_err().contains("bays ≥ 1"));
+    let error = config.validate().unwrap_err();
+    assert!(error.to_string().contains("bays ≥ 1"), "{error}");
+    assert!(error.is_input(), "{error:?}");
 }

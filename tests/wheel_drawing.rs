@@ -475,7 +475,9 @@ fn outline_wheel_in_a_configuration() {
         let path = dir.join("bad.csv");
         std::fs::write(&path, body).unwrap();
         let text = format!("[wheelset]\nwheel = {:?}\n", path.to_str().unwrap());
-        let e = StabilityConfig::from_toml_str(&text).unwrap_err();
+        let e = StabilityConfig::from_toml_str(&text)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("bad.csv") && e.contains(expected), "{e}");
     }
     std::fs::remove_dir_all(&dir).unwrap();

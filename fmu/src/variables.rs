@@ -336,6 +336,7 @@ pub fn operating_point_from_inputs(
         mu,
     }
     .validated()
+    .map_err(String::from)
 }
 
 /// c of the least-damped mode at contact j (0 high, 1 low); 0 when the band holds no mode or

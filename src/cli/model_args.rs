@@ -63,7 +63,7 @@ pub fn load_config(
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-            StabilityConfig::parse_toml_str(&text).map_err(in_file)?
+            StabilityConfig::parse_toml_str(&text).map_err(|e| in_file(e.into()))?
         }
         None => StabilityConfig::default(),
     };
@@ -80,6 +80,6 @@ pub fn load_config(
     if let Some(gib) = max_memory_gib {
         config.solver.max_memory_gib = Some(finite("--max-memory-gib", gib)?);
     }
-    config.validate().map_err(in_file)?;
+    config.validate().map_err(|e| in_file(e.into()))?;
     Ok(config)
 }

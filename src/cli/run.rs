@@ -263,8 +263,9 @@ pub fn report_and_library(
     let (route, stability, fmu_info, fmu_packaged) = match &fmu {
         None if library => {
             let mut progress = progress_on_stderr(Instant::now());
-            let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-            let report = prepared.analyse(&op).map_err(CliError)?;
+            let prepared =
+                PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError::from)?;
+            let report = prepared.analyse(&op).map_err(CliError::from)?;
             super::end_progress_line();
             let outcome = StabilityOutcome::from_report(report.clone());
             library_run = Some(LibraryRun { prepared, report });
@@ -298,8 +299,9 @@ pub fn report_and_library(
             eprintln!("the page's spectrum and mode shape: analysing in this process as well …");
         }
         let mut progress = progress_on_stderr(Instant::now());
-        let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-        let report = prepared.analyse(&op).map_err(CliError)?;
+        let prepared =
+            PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError::from)?;
+        let report = prepared.analyse(&op).map_err(CliError::from)?;
         library_run = Some(LibraryRun { prepared, report });
         seconds.insert("page_library".to_string(), t.elapsed().as_secs_f64());
     }
@@ -365,7 +367,7 @@ fn adopt_vehicle_profiles(config: &mut StabilityConfig, vehicle: &Vehicle) -> Re
         }
         own.clone_from(vehicles);
     }
-    config.validate().map_err(CliError)
+    config.validate().map_err(CliError::from)
 }
 
 /// Runs the command.

@@ -136,9 +136,9 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     if let Some(profile) = &args.rail_profile {
         config.rail_profile.clone_from(profile);
     }
-    config.validate().map_err(CliError)?;
+    config.validate().map_err(CliError::from)?;
     if args.dry_run {
-        let estimate = ModelSizeEstimate::of(&config).map_err(CliError)?;
+        let estimate = ModelSizeEstimate::of(&config).map_err(CliError::from)?;
         if args.json {
             println!("{}", to_json(&estimate)?);
         } else {
@@ -149,8 +149,8 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     let op = operating_point(args, config.mu)?;
     let started = std::time::Instant::now();
     let mut progress = progress_on_stderr(started);
-    let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-    let report = prepared.analyse(&op).map_err(CliError)?;
+    let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError::from)?;
+    let report = prepared.analyse(&op).map_err(CliError::from)?;
     if let Some(dir) = &args.vtk {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
@@ -208,7 +208,7 @@ pub fn operating_point(args: &StabilityArgs, mu: f64) -> Result<OperatingPoint, 
             n,
             position_m,
         )
-        .map_err(CliError)
+        .map_err(CliError::from)
     };
     let traction = |flag: &str, alpha: Option<f64>| {
         alpha
@@ -246,7 +246,7 @@ pub fn operating_point(args: &StabilityArgs, mu: f64) -> Result<OperatingPoint, 
         traction("--traction-angle-high-deg", args.traction_angle_high_deg)?,
         traction("--traction-angle-low-deg", args.traction_angle_low_deg)?,
     );
-    op.validated().map_err(CliError)
+    op.validated().map_err(CliError::from)
 }
 
 /// The human-readable report.

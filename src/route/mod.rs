@@ -225,7 +225,7 @@ impl CsvStudy for Route {
     }
 
     fn validate(&self) -> Result<(), String> {
-        self.config.validate()
+        Ok(self.config.validate()?)
     }
 
     fn execute(

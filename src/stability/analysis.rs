@@ -30,13 +30,14 @@ use crate::eigen::{project, Progress};
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
 use crate::wheelset::WheelGroup;
+use crate::Error;
 
 /// Analyses `op` under `config`; `progress` hears the real-mode extraction.
 pub fn analyse(
     config: &StabilityConfig,
     op: &OperatingPoint,
     progress: &mut dyn FnMut(Progress),
-) -> Result<StabilityReport, String> {
+) -> crate::Result<StabilityReport> {
     PreparedAnalysis::new(config, op, progress)?.analyse(op)
 }
 
@@ -82,13 +83,13 @@ impl PreparedAnalysis {
         config: &StabilityConfig,
         op: &OperatingPoint,
         progress: &mut dyn FnMut(Progress),
-    ) -> Result<PreparedAnalysis, String> {
+    ) -> crate::Result<PreparedAnalysis> {
         let mut seconds = BTreeMap::new();
         let t = Instant::now();
         let built = build_stability_model(config, op)?;
         seconds.insert("build".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let system = built.model.assemble().map_err(|e| e.to_string())?;
+        let system = built.model.assemble()?;
         seconds.insert("assembly".to_string(), t.elapsed().as_secs_f64());
         let t = Instant::now();
         let RealBasis {
@@ -128,7 +129,7 @@ impl PreparedAnalysis {
                 );
                 rows.project(phi, &g)
             })
-            .collect::<Result<Vec<_>, String>>()?;
+            .collect::<crate::Result<Vec<_>>>()?;
         let damping = match &substructured {
             Some(s) => s.damping(phi)?,
             None => project(&system.damping, phi),
@@ -215,7 +216,7 @@ impl PreparedAnalysis {
         j: usize,
         contact: &WheelContact,
         wheel_y_m: f64,
-    ) -> Result<Option<ContactPoints>, String> {
+    ) -> crate::Result<Option<ContactPoints>> {
         let prepared = &self.built.contacts[j];
         if contact.input.wheel.contact_angle_rad == prepared.input.wheel.contact_angle_rad {
             return Ok(None);
@@ -227,9 +228,9 @@ impl PreparedAnalysis {
             prepared.input.contact_angle_deg()
         );
         if self.residual_modes == 0 {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "{name}: {angles} and the basis has no residual modes: prepare the analysis again"
-            ));
+            )));
         }
         let points = contact_points(
             &self.built.model,
@@ -244,9 +245,10 @@ impl PreparedAnalysis {
             .iter()
             .all(|n| prepared_nodes.binary_search(n).is_ok())
         {
-            return Err(format!(
-                "{name}: {angles} and moves the contact off the mesh nodes it was prepared on: prepare the analysis again"
-            ));
+            return Err(Error::InvalidInput(format!(
+                "{name}: {angles} and moves the contact off the mesh nodes it was prepared on: \
+                 prepare the analysis again"
+            )));
         }
         Ok(Some(points))
     }
@@ -255,7 +257,7 @@ impl PreparedAnalysis {
     /// forces (given, or from the equilibrium at its μ) and contact angles on the prepared
     /// modes. A contact angle may differ from the prepared one as long as the contact stays on
     /// the mesh nodes it was prepared on ([`Self::reusable_for`]).
-    pub fn analyse(&self, op: &OperatingPoint) -> Result<StabilityReport, String> {
+    pub fn analyse(&self, op: &OperatingPoint) -> crate::Result<StabilityReport> {
         self.analyse_with(op, ShareScope::AllModes)
     }
 
@@ -264,7 +266,7 @@ impl PreparedAnalysis {
         &self,
         op: &OperatingPoint,
         scope: ShareScope,
-    ) -> Result<StabilityReport, String> {
+    ) -> crate::Result<StabilityReport> {
         op.validate()?;
         let mu = op.mu;
         let t = Instant::now();
@@ -490,7 +492,7 @@ struct BasisRows<'a> {
 impl BasisRows<'_> {
     /// Φᵀ v for a functional v given over all-DOF indices (fixed DOFs drop out); an error when
     /// v touches an equation inside a substructure.
-    fn project(&self, phi: &Mat<f64>, v: &DofCombination) -> Result<Vec<f64>, String> {
+    fn project(&self, phi: &Mat<f64>, v: &DofCombination) -> crate::Result<Vec<f64>> {
         let mut out = vec![0.0; phi.ncols()];
         for &(dof, w) in v {
             let Some(eq) = self.system.dofs.equation(dof) else {
@@ -498,9 +500,9 @@ impl BasisRows<'_> {
             };
             let row = match self.substructured {
                 Some(s) => s.row(eq).ok_or_else(|| {
-                    format!(
+                    Error::Solver(format!(
                         "a contact functional touches equation {eq} inside a track substructure"
-                    )
+                    ))
                 })?,
                 None => eq,
             };

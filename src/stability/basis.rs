@@ -16,6 +16,7 @@ use super::synthesis::{
 };
 use crate::eigen::residual_modes::ResidualModes;
 use crate::eigen::{real_modes_with_progress, Progress, RealModeSettings, RealModes};
+use crate::error::ResultExt;
 use crate::fe::SystemMatrices;
 
 /// A real-mode basis and what the reports say of its solve.
@@ -39,12 +40,15 @@ pub(super) struct RealBasis {
 
 /// The basis of `built` (assembled as `system`) under `config.solver`: its real modes to
 /// f_extract and their residual modes; `progress` hears the extraction.
+///
+/// Errors: the eigen solvers' [`crate::Error::Eigen`] (the residual modes' in the context
+/// "residual modes"), the strategies' own errors.
 pub(super) fn real_mode_basis(
     built: &StabilityModel,
     system: &SystemMatrices,
     config: &StabilityConfig,
     progress: &mut dyn FnMut(Progress),
-) -> Result<RealBasis, String> {
+) -> crate::Result<RealBasis> {
     let mut substructured = None;
     let (real, residual, synthesis) = match config.solver.real_modes {
         RealModeMethod::ComponentSynthesis => {
@@ -61,8 +65,7 @@ pub(super) fn real_mode_basis(
                 max_frequency_hz: config.solver.f_extract_hz,
                 ..config.solver.lanczos.clone()
             };
-            let real =
-                real_modes_with_progress(system, &settings, progress).map_err(|e| e.to_string())?;
+            let real = real_modes_with_progress(system, &settings, progress)?;
             let omega = 2.0 * std::f64::consts::PI * config.solver.f_extract_hz;
             // Near-static (1 % of f_extract), below the wheelset's rigid-body modes.
             let residual = ResidualModes::from_system(
@@ -71,7 +74,7 @@ pub(super) fn real_mode_basis(
                 &contact_loads(built, system, RESIDUAL_MODE_DEPTH, NODE_RESIDUAL_MODE_DEPTH),
                 -1e-4 * omega * omega,
             )
-            .map_err(|e| format!("residual modes: {e}"))?;
+            .context("residual modes")?;
             (real, residual, None)
         }
     };

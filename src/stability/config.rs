@@ -6,8 +6,10 @@ use corrugation_vehicle::{rail_profile, wheel_profile, Profile};
 
 use super::model_size::{Extraction, ModelDescription, ModelSizeEstimate};
 use crate::eigen::RealModeSettings;
+use crate::error::ResultExt;
 use crate::track::{RailMesh, RailModel, TrackParameters};
 use crate::wheelset::WheelsetSpec;
+use crate::Error;
 
 /// The model fidelity: the two fidelities differ only in the rails (Timoshenko beams or
 /// C3D8I solids); sleepers are rigid and the wheelset solid in both.
@@ -193,8 +195,9 @@ impl Default for StabilityConfig {
 }
 
 impl StabilityConfig {
-    /// Reads and validates a TOML configuration; unknown keys are errors.
-    pub fn from_toml_str(text: &str) -> Result<StabilityConfig, String> {
+    /// Reads and validates a TOML configuration; unknown keys are errors
+    /// ([`Self::parse_toml_str`], [`Self::validate`]).
+    pub fn from_toml_str(text: &str) -> crate::Result<StabilityConfig> {
         let config = Self::parse_toml_str(text)?;
         config.validate()?;
         Ok(config)
@@ -202,32 +205,49 @@ impl StabilityConfig {
 
     /// Reads a TOML configuration without validating its values (for callers that override
     /// some of them first and validate the result); unknown keys are errors.
-    pub fn parse_toml_str(text: &str) -> Result<StabilityConfig, String> {
+    ///
+    /// Errors: [`Error::InvalidInput`] with the TOML parser's message, in the context
+    /// "configuration, line N".
+    pub fn parse_toml_str(text: &str) -> crate::Result<StabilityConfig> {
         let config: StabilityConfig = toml::from_str(text).map_err(|e| {
             let line = e
                 .span()
                 .map(|span| text[..span.start].matches('\n').count() + 1);
+            let fault = Error::InvalidInput(e.message().to_string());
             match line {
-                Some(line) => format!("configuration, line {line}: {}", e.message()),
-                None => format!("configuration: {}", e.message()),
+                Some(line) => fault.context(format!("configuration, line {line}")),
+                None => fault.context("configuration"),
             }
         })?;
         Ok(config)
     }
 
     /// The wheel and rail profiles of the contacts, read from their names or files.
-    pub fn profiles(&self) -> Result<(Profile, Profile), String> {
+    ///
+    /// Errors: the profile's [`Error::Vehicle`] in the context `wheel_profile "…"` or
+    /// `rail_profile "…"`.
+    pub fn profiles(&self) -> crate::Result<(Profile, Profile)> {
         let wheel = wheel_profile(&self.wheel_profile)
-            .map_err(|e| format!("wheel_profile {:?}: {e}", self.wheel_profile))?;
+            .with_context(|| format!("wheel_profile {:?}", self.wheel_profile))?;
         let rail = rail_profile(&self.rail_profile)
-            .map_err(|e| format!("rail_profile {:?}: {e}", self.rail_profile))?;
+            .with_context(|| format!("rail_profile {:?}", self.rail_profile))?;
         Ok((wheel, rail))
     }
 
     /// Checks the values that the builders do not.
-    pub fn validate(&self) -> Result<(), String> {
+    ///
+    /// Errors: [`Error::OutOfRange`] for a single bad number (μ, `f_extract_hz`,
+    /// `component_cutoff_factor`, `max_memory_gib`, a `[solver.lanczos]` tolerance, a track
+    /// parameter), [`Error::InvalidInput`] for inconsistent settings, the builders' checks of
+    /// the profiles, the rail mesh and the wheelset, and [`Error::ResourceLimit`] for a model
+    /// estimated to exceed the memory or time limit.
+    pub fn validate(&self) -> crate::Result<()> {
         if !(self.mu.is_finite() && self.mu >= 0.0) {
-            return Err(format!("mu must be finite and ≥ 0, got {}", self.mu));
+            return Err(Error::OutOfRange {
+                parameter: "mu".into(),
+                requirement: "finite and ≥ 0".into(),
+                value: self.mu,
+            });
         }
         let s = &self.solver;
         if !(s.f_min_hz.is_finite()
@@ -235,45 +255,51 @@ impl StabilityConfig {
             && s.f_min_hz >= 0.0
             && s.f_max_hz > s.f_min_hz)
         {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "the reporting band needs 0 ≤ f_min_hz < f_max_hz, got {} – {} Hz",
                 s.f_min_hz, s.f_max_hz
-            ));
+            )));
         }
         if !(s.f_extract_hz.is_finite() && s.f_extract_hz >= s.f_max_hz) {
-            return Err(format!(
-                "f_extract_hz must be ≥ f_max_hz ({} Hz), got {}",
-                s.f_max_hz, s.f_extract_hz
-            ));
+            return Err(Error::OutOfRange {
+                parameter: "f_extract_hz".into(),
+                requirement: format!("≥ f_max_hz ({} Hz)", s.f_max_hz),
+                value: s.f_extract_hz,
+            });
         }
         if !(s.component_cutoff_factor.is_finite() && s.component_cutoff_factor >= 1.0) {
-            return Err(format!(
-                "component_cutoff_factor must be ≥ 1, got {}",
-                s.component_cutoff_factor
-            ));
+            return Err(Error::OutOfRange {
+                parameter: "component_cutoff_factor".into(),
+                requirement: "≥ 1".into(),
+                value: s.component_cutoff_factor,
+            });
         }
         if !(s.unstable_below.is_finite() && s.unstable_below.abs() < 1.0) {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "unstable_below is a damping ratio and must be finite and between −1 and 1, got {}",
                 s.unstable_below
-            ));
+            )));
         }
         s.lanczos.validate_tolerances()?;
         let sub = &s.substructures;
         if sub.bays == 0 || sub.residual_depth > 4 {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "solver.substructures needs bays ≥ 1 and residual_depth 0–4, got {} and {}",
                 sub.bays, sub.residual_depth
-            ));
+            )));
         }
         self.profiles()?;
         self.track.validate()?;
-        self.rail_mesh.validate().map_err(|e| e.to_string())?;
-        self.wheelset.validate().map_err(|e| e.to_string())?;
+        self.rail_mesh.validate()?;
+        self.wheelset.validate()?;
         let limit_bytes = match s.max_memory_gib {
             Some(gib) if gib.is_finite() && gib > 0.0 => gib * 1024.0 * 1024.0 * 1024.0,
             Some(gib) => {
-                return Err(format!("max_memory_gib must be finite and > 0, got {gib}"));
+                return Err(Error::OutOfRange {
+                    parameter: "max_memory_gib".into(),
+                    requirement: "finite and > 0".into(),
+                    value: gib,
+                });
             }
             None => crate::machine::physical_memory_bytes().unwrap_or(f64::INFINITY),
         };

@@ -23,8 +23,10 @@ use corrugation_vehicle::Profile;
 
 use super::operating_point::{degrees, Sign, WheelPoint};
 use super::placement::ContactPlacement;
+use crate::error::ResultExt;
 use crate::fe::Material;
 use crate::wheelset::{Side, WheelGroup};
+use crate::Error;
 
 /// Floor on the lateral relative curvature B (1/m) for near-conformal contact.
 pub const MIN_LATERAL_CURVATURE: f64 = 0.05;
@@ -144,31 +146,32 @@ fn first_root(g: impl Fn(f64) -> f64, start: f64, end: f64) -> Option<f64> {
 /// angle describe different contacts (another profile).
 pub const POSITION_SLOPE_TOLERANCE_DEG: f64 = 0.5;
 
-/// Checks a wheel contact position `s` (m) against the contact angle (deg).
+/// Checks a wheel contact position `s` (m) against the contact angle (deg): an
+/// [`Error::InvalidInput`] when it lies off the profile or where its slope is not the angle.
 fn given_wheel_position(
     wheel: &Profile,
     s: f64,
     contact_angle_deg: f64,
     name: &str,
-) -> Result<f64, String> {
+) -> crate::Result<f64> {
     if !(s.is_finite() && wheel.contains(s)) {
         let (lo, hi) = wheel.s_range();
-        return Err(format!(
+        return Err(Error::InvalidInput(format!(
             "{name}: wheel contact position {:.1} mm lies outside the wheel profile {} ({:.1} … {:.1} mm)",
             s * 1e3,
             wheel.name(),
             lo * 1e3,
             hi * 1e3
-        ));
+        )));
     }
     let slope_deg = (-wheel.eval(s).1).atan().to_degrees();
     if (slope_deg - contact_angle_deg).abs() > POSITION_SLOPE_TOLERANCE_DEG {
-        return Err(format!(
+        return Err(Error::InvalidInput(format!(
             "{name}: the wheel profile {} has a {slope_deg:.2}° slope at {:.1} mm, not the \
              {contact_angle_deg:.2}° contact angle given (another profile than the curving's?)",
             wheel.name(),
             s * 1e3
-        ));
+        )));
     }
     Ok(s)
 }
@@ -207,7 +210,7 @@ pub fn contact_geometry(
     placement: &ContactPlacement,
     nominal_radius_m: f64,
     inclination_rad: f64,
-) -> Result<ContactGeometry, String> {
+) -> crate::Result<ContactGeometry> {
     wheel_point.validate(side)?;
     let (wheel, rail) = (&placement.wheel, &placement.rail);
     let delta = wheel_point.contact_angle_rad;
@@ -217,7 +220,9 @@ pub fn contact_geometry(
     let rail_slope_target = (delta - inclination_rad).tan();
     let rail_s = first_root(|s| -rail.eval(s).1 - rail_slope_target, rail_max, rail_min)
         .ok_or_else(|| {
-            format!("{name}: no point of the rail head has a {delta_deg:.2}° contact angle")
+            Error::InvalidInput(format!(
+                "{name}: no point of the rail head has a {delta_deg:.2}° contact angle"
+            ))
         })?;
     let wheel_s = given_wheel_position(wheel, wheel_position_m, delta_deg, name)?;
     let (rail_z, rail_d1, rail_d2) = rail.eval(rail_s);
@@ -247,19 +252,22 @@ impl ContactGeometry {
         &self,
         normal_force_n: f64,
         material: &Material,
-    ) -> Result<WheelContact, String> {
+    ) -> crate::Result<WheelContact> {
         let name = self.side.group_name();
         if !(normal_force_n.is_finite() && normal_force_n > 0.0) {
-            return Err(format!(
-                "{name}: normal force must be > 0 N, got {normal_force_n}"
-            ));
+            let fault = Error::OutOfRange {
+                parameter: "normal force".into(),
+                requirement: "> 0 N".into(),
+                value: normal_force_n,
+            };
+            return Err(fault.context(name));
         }
         let a_curv = 0.5 * self.wheel.contact_angle_rad.cos() / self.rolling_radius_m;
         let [kappa_rail, kappa_wheel] = self.lateral_curvatures_per_m;
         let b_curv = (0.5 * (kappa_rail + kappa_wheel)).max(MIN_LATERAL_CURVATURE);
         let e_star = contact_modulus(material.youngs_modulus_pa, material.poisson_ratio);
         let patch = hertz(a_curv, b_curv, normal_force_n, e_star)
-            .map_err(|e| format!("{name}: Hertz contact: {e}"))?;
+            .with_context(|| format!("{name}: Hertz contact"))?;
         Ok(WheelContact {
             side: self.side,
             input: ContactInput {
@@ -291,7 +299,7 @@ pub fn wheel_contact(
     nominal_radius_m: f64,
     inclination_rad: f64,
     material: &Material,
-) -> Result<WheelContact, String> {
+) -> crate::Result<WheelContact> {
     contact_geometry(
         side,
         wheel_point,

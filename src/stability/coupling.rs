@@ -116,8 +116,8 @@ pub fn from_window(c: f64, window_min: f64, window_max: f64) -> ContactCoupling 
 fn displacement(
     point: &AttachmentPoint,
     q: &[c64],
-    project: &dyn Fn(&DofCombination) -> Result<Vec<f64>, String>,
-) -> Result<[c64; 3], String> {
+    project: &dyn Fn(&DofCombination) -> crate::Result<Vec<f64>>,
+) -> crate::Result<[c64; 3]> {
     let mut u = [c64::new(0.0, 0.0); 3];
     for (ui, component) in u.iter_mut().zip(&point.components) {
         let row = project(component)?;
@@ -139,9 +139,9 @@ pub fn coupling_report(
     mu: f64,
     mode: &ModeReport,
     q: &[c64],
-    project: &dyn Fn(&DofCombination) -> Result<Vec<f64>, String>,
-) -> Result<CouplingReport, String> {
-    let one = |j: usize| -> Result<ContactCoupling, String> {
+    project: &dyn Fn(&DofCombination) -> crate::Result<Vec<f64>>,
+) -> crate::Result<CouplingReport> {
+    let one = |j: usize| -> crate::Result<ContactCoupling> {
         let contact = &contacts[j];
         let side = contact.side;
         let points = contact_points(
@@ -155,12 +155,9 @@ pub fn coupling_report(
         let rail = displacement(&points.rail, q, project)?;
         let rho = ratio(side, wheel);
         let relative = ratio(side, std::array::from_fn(|i| wheel[i] - rail[i]));
-        let sample = |dy: f64| -> Result<(f64, f64), String> {
+        let sample = |dy: f64| -> crate::Result<(f64, f64)> {
             let (element, tread) = built.wheelset.contact_element(side, wheel_y_m[j] + dy);
-            let point = built
-                .model
-                .point_in_hexahedron(element, tread)
-                .map_err(|e| e.to_string())?;
+            let point = built.model.point_in_hexahedron(element, tread)?;
             Ok((tread[1], ratio(side, displacement(&point, q, project)?).re))
         };
         let (minus, plus) = (sample(-TREAD_STEP_M)?, sample(TREAD_STEP_M)?);

@@ -144,6 +144,7 @@ pub fn operating_point_from_report(
         mu,
     }
     .validated()
+    .map_err(String::from)
 }
 
 /// Solves the curving of `vehicle` on `curve` and returns the leading wheelset's operating

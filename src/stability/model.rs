@@ -7,12 +7,14 @@ use super::operating_point::{
     equilibrium_normal_forces, ContactLever, NormalForce, OperatingPoint,
 };
 use super::placement::ContactPlacement;
+use crate::error::ResultExt;
 use crate::fe::discrete::{FrictionCoupling, SpringDashpot};
 use crate::fe::point::AttachmentPoint;
 use crate::fe::Model;
 use crate::track::chn60::HEIGHT_MM;
 use crate::track::{build_track, Track};
 use crate::wheelset::{build_wheelset, Side, WheelGroup, WheelsetMesh};
+use crate::Error;
 
 /// Where the normal forces came from.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -85,7 +87,7 @@ pub fn contact_state(
     op: &OperatingPoint,
     track: &Track,
     wheelset_mass_kg: f64,
-) -> Result<ContactState, String> {
+) -> crate::Result<ContactState> {
     op.validate()?;
     let positions = match (op.high.wheel_position_m, op.low.wheel_position_m) {
         (Some(high), Some(low)) => [high, low],
@@ -188,15 +190,12 @@ pub fn contact_points(
     wheelset: &WheelsetMesh,
     contact: &WheelContact,
     wheel_y_m: f64,
-) -> Result<ContactPoints, String> {
+) -> crate::Result<ContactPoints> {
     let (rail, rail_at, _) = track
         .rail(contact.side)
-        .attach(model, rail_point(contact), 0.0)
-        .map_err(|e| e.to_string())?;
+        .attach(model, rail_point(contact), 0.0)?;
     let (element, tread) = wheelset.contact_element(contact.side, wheel_y_m);
-    let wheel = model
-        .point_in_hexahedron(element, tread)
-        .map_err(|e| e.to_string())?;
+    let wheel = model.point_in_hexahedron(element, tread)?;
     let gap_m = [tread[1] - rail_at[1], tread[2] - rail_at[2]];
     check_gap(contact, gap_m)?;
     Ok(ContactPoints { wheel, rail, gap_m })
@@ -210,8 +209,9 @@ pub fn contact_points(
 const GAP_LIMITS_M: [f64; 2] = [0.025, 0.040];
 
 /// Refuses a contact whose wheel and rail points are too far apart to be joined by a contact
-/// spring: the gauge and the wheelset do not fit (e.g. `gauge_m = 100`).
-fn check_gap(contact: &WheelContact, gap_m: [f64; 2]) -> Result<(), String> {
+/// spring: the gauge and the wheelset do not fit (e.g. `gauge_m = 100`), an
+/// [`Error::InvalidInput`].
+fn check_gap(contact: &WheelContact, gap_m: [f64; 2]) -> crate::Result<()> {
     let fits = gap_m
         .iter()
         .zip(GAP_LIMITS_M)
@@ -219,7 +219,7 @@ fn check_gap(contact: &WheelContact, gap_m: [f64; 2]) -> Result<(), String> {
     if fits {
         return Ok(());
     }
-    Err(format!(
+    Err(Error::InvalidInput(format!(
         "the {}'s contact point is {:.1} mm laterally and {:.1} mm vertically from the \
          rail's (at most {:.0} and {:.0} mm): the track's gauge_m and the wheelset \
          (back_to_back_m, the wheel profile, rolling_radius_m) do not fit together",
@@ -228,7 +228,7 @@ fn check_gap(contact: &WheelContact, gap_m: [f64; 2]) -> Result<(), String> {
         1e3 * gap_m[1],
         1e3 * GAP_LIMITS_M[0],
         1e3 * GAP_LIMITS_M[1]
-    ))
+    )))
 }
 
 /// The contact's point on the rail section (y_s toward the field, z_s up; m).
@@ -245,7 +245,7 @@ fn rail_point_of(c: &ContactGeometry) -> [f64; 2] {
 pub fn build_stability_model(
     config: &StabilityConfig,
     op: &OperatingPoint,
-) -> Result<StabilityModel, String> {
+) -> crate::Result<StabilityModel> {
     config.validate()?;
     op.validate()?;
     let mut model = Model::new();
@@ -254,8 +254,7 @@ pub fn build_stability_model(
         &config.track,
         config.fidelity,
         &config.rail_mesh,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     // The mesh sits at the nominal height (rail tops + nominal rolling radius), whatever the
     // contact angles: the wheelset's matrices are then bit-identical across operating points,
     // so its component modes come from the cache. The contact springs join the tread and
@@ -272,9 +271,8 @@ pub fn build_stability_model(
     wheelset_spec.wheel = wheelset_spec
         .wheel
         .with_wheel_profile(&placement.wheel)
-        .map_err(|e| format!("wheel_profile {}: {e}", placement.wheel.name()))?;
-    let wheelset = build_wheelset(&mut model, &wheelset_spec, [0.0, 0.0, mesh_axle_z])
-        .map_err(|e| e.to_string())?;
+        .with_context(|| format!("wheel_profile {}", placement.wheel.name()))?;
+    let wheelset = build_wheelset(&mut model, &wheelset_spec, [0.0, 0.0, mesh_axle_z])?;
     let ContactState {
         contacts,
         normal_force_source: source,

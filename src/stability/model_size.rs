@@ -145,15 +145,16 @@ pub struct ModelSizeEstimate {
 
 impl ModelSizeEstimate {
     /// The estimate for `config`; an error when a dimension makes it meaningless (checked by
-    /// the configuration's own validation first).
-    pub fn of<'a>(model: impl Into<ModelDescription<'a>>) -> Result<ModelSizeEstimate, String> {
+    /// the configuration's own validation first): the wheel's outline or the axle's profile
+    /// that cannot be drawn ([`crate::Error::Model`]).
+    pub fn of<'a>(model: impl Into<ModelDescription<'a>>) -> crate::Result<ModelSizeEstimate> {
         let config = model.into();
         let ws = config.wheelset;
         let h = ws.element_size_m;
-        let outline = ws.wheel.outline().map_err(|e| e.to_string())?;
+        let outline = ws.wheel.outline()?;
         let wheel_section_nodes = section_nodes(&outline, h);
         let wheel_nodes = 2.0 * ws.n_theta as f64 * wheel_section_nodes;
-        let axle = ws.axle_profile().map_err(|e| e.to_string())?;
+        let axle = ws.axle_profile()?;
         let axle_length = 2.0 * axle.last().map_or(0.0, |p| p.0);
         let axial_stations = axle_length / ws.axle_element_length_m + 2.0 * axle.len() as f64;
         let rings = 0.5 * ws.axle.body_diameter_m / h + 1.0;
@@ -229,12 +230,13 @@ impl ModelSizeEstimate {
     }
 
     /// Refuses a model whose build and solve are estimated to take longer than
-    /// `limit_seconds` (`[solver.lanczos] max_solve_seconds`), naming what makes it slow.
-    pub fn check_time(&self, limit_seconds: f64) -> Result<(), String> {
+    /// `limit_seconds` (`[solver.lanczos] max_solve_seconds`), naming what makes it slow
+    /// ([`crate::Error::ResourceLimit`]).
+    pub fn check_time(&self, limit_seconds: f64) -> crate::Result<()> {
         if self.solve_seconds.is_finite() && self.solve_seconds <= limit_seconds {
             return Ok(());
         }
-        Err(format!(
+        Err(crate::Error::ResourceLimit(format!(
             "the analysis would take about {} (estimated from {} equations and {} real modes; \
              limit {}): raise [solver.lanczos] max_solve_seconds, or make the model smaller \
              ([track] track_length_m, the mesh sizes) or the mode count lower ([solver] \
@@ -243,12 +245,12 @@ impl ModelSizeEstimate {
             format_count(self.equations),
             format_count(self.wheelset_modes + self.track_modes),
             format_seconds(limit_seconds)
-        ))
+        )))
     }
 
     /// Refuses a model whose assembly would need more than `limit_bytes`, naming the part of
-    /// the configuration that makes it large.
-    pub fn check(&self, limit_bytes: f64) -> Result<(), String> {
+    /// the configuration that makes it large ([`crate::Error::ResourceLimit`]).
+    pub fn check(&self, limit_bytes: f64) -> crate::Result<()> {
         if self.assembly_bytes.is_finite() && self.assembly_bytes <= limit_bytes {
             return Ok(());
         }
@@ -264,13 +266,13 @@ impl ModelSizeEstimate {
         } else {
             "the supports ([track] support_points_per_sleeper, sleeper_spacing_m)"
         };
-        Err(format!(
+        Err(crate::Error::ResourceLimit(format!(
             "the model is too large: about {} equations needing {} to assemble (limit {}), \
              most of it in {culprit}",
             format_count(self.equations),
             format_bytes(self.assembly_bytes),
             format_bytes(limit_bytes)
-        ))
+        )))
     }
 }
 

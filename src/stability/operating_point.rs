@@ -17,6 +17,7 @@ use super::parameters::{
     CONTACT_ANGLE_MAX_DEG, SATURATION, TRACTION_ANGLE_MAX_DEG, WHEEL_POSITION_MAX_M,
 };
 use crate::wheelset::{Side, WheelGroup};
+use crate::Error;
 
 /// Standard gravity (m/s²).
 pub const GRAVITY_M_S2: f64 = 9.80665;
@@ -85,14 +86,18 @@ impl Sign {
         }
     }
 
-    /// A sign given as a number: exactly +1 or −1, else an error naming `what`.
-    pub fn from_unit(v: f64, what: &str) -> Result<Sign, String> {
+    /// A sign given as a number: exactly +1 or −1, else an [`Error::OutOfRange`] naming `what`.
+    pub fn from_unit(v: f64, what: &str) -> crate::Result<Sign> {
         if v == 1.0 {
             Ok(Sign::Plus)
         } else if v == -1.0 {
             Ok(Sign::Minus)
         } else {
-            Err(format!("{what} must be +1 or -1, got {v}"))
+            Err(Error::OutOfRange {
+                parameter: what.into(),
+                requirement: "+1 or -1".into(),
+                value: v,
+            })
         }
     }
 }
@@ -224,7 +229,7 @@ impl WheelPoint {
         saturation: f64,
         normal_force_n: Option<f64>,
         wheel_position_m: Option<f64>,
-    ) -> Result<WheelPoint, String> {
+    ) -> crate::Result<WheelPoint> {
         let name = side.group_name();
         Ok(WheelPoint {
             contact_angle_rad: contact_angle_deg.to_radians(),
@@ -265,57 +270,61 @@ impl WheelPoint {
     }
 
     /// Checks the ranges of the parameter table, naming the wheel and the bad value.
-    pub fn validate(&self, side: Side) -> Result<(), String> {
+    ///
+    /// Errors: the first bad value ([`Error::OutOfRange`] for the normal force,
+    /// [`Error::InvalidInput`] for the others) with the wheel's name as its context.
+    pub fn validate(&self, side: Side) -> crate::Result<()> {
         let name = side.group_name();
         let deg = degrees;
         let checks = [
             (
                 self.contact_angle_rad.is_finite()
                     && (0.0..=CONTACT_ANGLE_MAX_DEG.to_radians()).contains(&self.contact_angle_rad),
-                format!(
+                Error::InvalidInput(format!(
                     "contact angle must lie in 0–{CONTACT_ANGLE_MAX_DEG}°, got {}",
                     deg(self.contact_angle_rad)
-                ),
+                )),
             ),
             (
                 self.traction_angle_rad.is_finite()
                     && (0.0..=TRACTION_ANGLE_MAX_DEG.to_radians())
                         .contains(&self.traction_angle_rad),
-                format!(
+                Error::InvalidInput(format!(
                     "traction angle must lie in 0–{TRACTION_ANGLE_MAX_DEG}°, got {}",
                     deg(self.traction_angle_rad)
-                ),
+                )),
             ),
             (
                 SATURATION.contains(self.saturation),
-                format!(
+                Error::InvalidInput(format!(
                     "saturation {}, got {}",
                     SATURATION.describe(),
                     self.saturation
-                ),
+                )),
             ),
             (
                 match self.normal_force {
                     NormalForce::Given(n) => n.is_finite() && n > 0.0,
                     NormalForce::Equilibrium => true,
                 },
-                format!(
-                    "normal force must be > 0 N, got {}",
-                    self.normal_force.given().unwrap_or(f64::NAN)
-                ),
+                Error::OutOfRange {
+                    parameter: "normal force".into(),
+                    requirement: "> 0 N".into(),
+                    value: self.normal_force.given().unwrap_or(f64::NAN),
+                },
             ),
             (
                 self.wheel_position_m
                     .is_none_or(|s| s.is_finite() && s.abs() <= WHEEL_POSITION_MAX_M),
-                format!(
+                Error::InvalidInput(format!(
                     "wheel contact position must lie within ±{} mm, got {} mm",
                     WHEEL_POSITION_MAX_M * 1e3,
                     self.wheel_position_m.unwrap_or(f64::NAN) * 1e3
-                ),
+                )),
             ),
         ];
         match checks.into_iter().find(|(ok, _)| !ok) {
-            Some((_, what)) => Err(format!("{name}: {what}")),
+            Some((_, what)) => Err(what.context(name)),
             None => Ok(()),
         }
     }
@@ -370,25 +379,33 @@ impl OperatingPoint {
 
     /// Checks the whole point against the parameter table's bounds, naming the bad value:
     /// the one validation every source of an operating point ends in.
-    pub fn validate(&self) -> Result<(), String> {
+    ///
+    /// Errors: [`Error::OutOfRange`] for the speed or μ, a wheel's error
+    /// ([`WheelPoint::validate`]), [`Error::InvalidInput`] for one normal force without the other.
+    pub fn validate(&self) -> crate::Result<()> {
         if !(self.speed_mps.is_finite() && self.speed_mps >= 0.0) {
-            return Err(format!(
-                "speed must be finite and ≥ 0 m/s, got {}",
-                self.speed_mps
-            ));
+            return Err(Error::OutOfRange {
+                parameter: "speed".into(),
+                requirement: "finite and ≥ 0 m/s".into(),
+                value: self.speed_mps,
+            });
         }
         if !(self.mu.is_finite() && self.mu >= 0.0) {
-            return Err(format!("mu must be finite and ≥ 0, got {}", self.mu));
+            return Err(Error::OutOfRange {
+                parameter: "mu".into(),
+                requirement: "finite and ≥ 0".into(),
+                value: self.mu,
+            });
         }
         self.high.validate(Side::High)?;
         self.low.validate(Side::Low)?;
         match (self.high.normal_force, self.low.normal_force) {
             (NormalForce::Given(_), NormalForce::Equilibrium)
-            | (NormalForce::Equilibrium, NormalForce::Given(_)) => Err(
+            | (NormalForce::Equilibrium, NormalForce::Given(_)) => Err(Error::InvalidInput(
                 "give both normal forces (normal-force-high-n and normal-force-low-n) or \
                  neither (both from the wheelset's equilibrium), not one"
                     .into(),
-            ),
+            )),
             _ => Ok(()),
         }
     }
@@ -399,7 +416,7 @@ impl OperatingPoint {
     }
 
     /// This point, validated.
-    pub fn validated(self) -> Result<OperatingPoint, String> {
+    pub fn validated(self) -> crate::Result<OperatingPoint> {
         self.validate()?;
         Ok(self)
     }
@@ -448,7 +465,7 @@ pub fn equilibrium_normal_forces(
     mu: f64,
     suspension: &SuspensionForces,
     wheelset_mass_kg: f64,
-) -> Result<(f64, f64, f64), String> {
+) -> crate::Result<(f64, f64, f64)> {
     let g: Vec<[f64; 3]> = contacts
         .iter()
         .map(|c| std::array::from_fn(|i| c.normal[i] + c.saturation * mu * c.creep_direction[i]))
@@ -462,12 +479,17 @@ pub fn equilibrium_normal_forces(
     let (a11, a12, a21, a22) = (g[0][2], g[1][2], row_moment(0), row_moment(1));
     let det = a11 * a22 - a12 * a21;
     if det.abs() < 1e-9 * (a11.abs() + a12.abs()) * (a21.abs() + a22.abs()) {
-        return Err("the wheelset equilibrium is singular for these contact angles".into());
+        return Err(Error::Solver(
+            "the wheelset equilibrium is singular for these contact angles".into(),
+        ));
     }
     let n_high = (vertical * a22 - a12 * moment) / det;
     let n_low = (a11 * moment - a21 * vertical) / det;
     if !(n_high > 0.0 && n_low > 0.0) {
-        return Err(format!("the wheelset equilibrium gives non-positive normal forces ({n_high:.0} N, {n_low:.0} N): give them explicitly"));
+        return Err(Error::Solver(format!(
+            "the wheelset equilibrium gives non-positive normal forces ({n_high:.0} N, \
+             {n_low:.0} N): give them explicitly"
+        )));
     }
     let lateral =
         n_high * g[0][1] + n_low * g[1][1] + suspension.lateral_high_n + suspension.lateral_low_n;
@@ -496,11 +518,20 @@ mod tests {
 
     #[test]
     fn signs_are_plus_or_minus_one_only() {
-        assert_eq!(Sign::from_unit(1.0, "s"), Ok(Sign::Plus));
-        assert_eq!(Sign::from_unit(-1.0, "s"), Ok(Sign::Minus));
+        assert_eq!(Sign::from_unit(1.0, "s").unwrap(), Sign::Plus);
+        assert_eq!(Sign::from_unit(-1.0, "s").unwrap(), Sign::Minus);
         for bad in [0.0, 0.5, 2.0, f64::NAN] {
             let e = Sign::from_unit(bad, "lateral creep sign").unwrap_err();
-            assert!(e.contains("lateral creep sign must be +1 or -1"), "{e}");
+            assert!(
+                e.to_string()
+                    .contains("lateral creep sign must be +1 or -1"),
+                "{e}"
+            );
+            assert!(
+                matches!(&e, Error::OutOfRange { parameter, value, .. }
+                    if parameter == "lateral creep sign" && value.to_bits() == bad.to_bits()),
+                "{e:?}"
+            );
         }
         assert_eq!(Sign::of(-0.1), Sign::Minus);
         assert_eq!(Sign::of(0.0).value(), 1.0);
@@ -512,29 +543,42 @@ mod tests {
         fig4.validate().unwrap();
         let mut op = fig4;
         op.low.contact_angle_rad = 80.0_f64.to_radians();
-        let e = op.validate().unwrap_err();
+        let message = |op: &OperatingPoint| op.validate().unwrap_err().to_string();
+        let e = message(&op);
         assert!(e.contains("low") && e.contains("0–75°, got 80"), "{e}");
+        let e = op.validate().unwrap_err();
+        assert!(
+            matches!(&e, Error::Context { context, .. } if context == "low wheel"),
+            "{e:?}"
+        );
+        assert!(e.is_input(), "{e:?}");
         let mut op = fig4;
         op.high.saturation = 1.5;
-        assert!(op.validate().unwrap_err().contains("saturation"));
+        assert!(message(&op).contains("saturation"));
         let mut op = fig4;
         op.high.normal_force = NormalForce::Given(90e3);
-        let e = op.validate().unwrap_err();
+        let e = message(&op);
         assert!(
             e.contains("both normal forces") && e.contains("or neither"),
             "{e}"
         );
+        assert!(matches!(op.validate(), Err(Error::InvalidInput(_))));
         op.low.normal_force = NormalForce::Given(-1.0);
-        assert!(op.validate().unwrap_err().contains("> 0 N"));
+        assert!(message(&op).contains("> 0 N"));
+        assert!(matches!(
+            op.validate().unwrap_err().root(),
+            Error::OutOfRange { parameter, value, .. } if parameter == "normal force" && *value == -1.0
+        ));
         let mut op = fig4;
         op.mu = f64::NAN;
-        assert!(op.validate().unwrap_err().contains("mu"));
+        assert!(message(&op).contains("mu"));
+        assert!(matches!(
+            op.validate(),
+            Err(Error::OutOfRange { parameter, .. }) if parameter == "mu"
+        ));
         let mut op = fig4;
         op.high.wheel_position_m = Some(0.5);
-        assert!(op
-            .validate()
-            .unwrap_err()
-            .contains("wheel contact position"));
+        assert!(message(&op).contains("wheel contact position"));
     }
 
     #[test]

@@ -27,7 +27,9 @@ use corrugation_vehicle::geometry::{ContactGeometry, GeometryConfig, SurfacePoin
 use corrugation_vehicle::Profile;
 
 use super::config::StabilityConfig;
+use crate::error::ResultExt;
 use crate::wheelset::{Side, WheelGroup};
+use crate::Error;
 
 /// Lateral displacements of the table: ±[`DISPLACEMENT_RANGE_M`] in steps of
 /// [`DISPLACEMENT_STEP_M`].
@@ -65,7 +67,11 @@ pub struct ContactPlacement {
 impl ContactPlacement {
     /// The profiles of `config` and their rigid contact table on its track (gauge, rail
     /// inclination) and wheelset (back-to-back, rolling radius).
-    pub fn new(config: &StabilityConfig) -> Result<ContactPlacement, String> {
+    ///
+    /// Errors: the profiles' errors ([`StabilityConfig::profiles`]), the contact geometry's
+    /// [`Error::Vehicle`] in the context of the two profiles, [`Error::InvalidInput`] when the
+    /// profiles have no rigid contact at this gauge.
+    pub fn new(config: &StabilityConfig) -> crate::Result<ContactPlacement> {
         let (wheel, rail) = config.profiles()?;
         let geometry = GeometryConfig {
             gauge_m: config.track.gauge_m,
@@ -74,13 +80,8 @@ impl ContactPlacement {
             back_to_back_m: config.wheelset.back_to_back_m,
             wheel_radius_m: config.wheelset.wheel.rolling_radius_m,
         };
-        let table = ContactGeometry::new(&wheel, &rail, &geometry).map_err(|e| {
-            format!(
-                "contact geometry of {} on {}: {e}",
-                wheel.name(),
-                rail.name()
-            )
-        })?;
+        let table = ContactGeometry::new(&wheel, &rail, &geometry)
+            .with_context(|| format!("contact geometry of {} on {}", wheel.name(), rail.name()))?;
         let n = (DISPLACEMENT_RANGE_M / DISPLACEMENT_STEP_M).round() as i64;
         let principal = |points: &[SurfacePoint]| {
             points.first().map(|p| Point {
@@ -96,11 +97,11 @@ impl ContactPlacement {
             })
             .collect();
         if rows.len() < 2 {
-            return Err(format!(
+            return Err(Error::InvalidInput(format!(
                 "the wheel profile {} has no rigid contact with the rail profile {} at this gauge",
                 wheel.name(),
                 rail.name()
-            ));
+            )));
         }
         let rail_crown_m = rail_crown(&rail);
         Ok(ContactPlacement {
@@ -114,12 +115,15 @@ impl ContactPlacement {
     /// The contact positions (m from the tread datum, toward the field side) of the high and
     /// low wheels with contact angles `delta_rad` [high, low], at the pair of lateral
     /// displacements that lie closest together (module documentation).
-    pub fn place(&self, delta_rad: [f64; 2]) -> Result<[f64; 2], String> {
+    ///
+    /// Errors: [`Error::InvalidInput`] naming the wheel whose contact angle the profiles
+    /// cannot give.
+    pub fn place(&self, delta_rad: [f64; 2]) -> crate::Result<[f64; 2]> {
         let high = self.crossings(0, delta_rad[0]);
         let low = self.crossings(1, delta_rad[1]);
         let none = |j: usize, side: Side| {
             let (lo, hi) = self.angle_range(j);
-            format!(
+            Error::InvalidInput(format!(
                 "{}: the profiles {} on {} give contact angles {:.2}° … {:.2}° over ±{:.0} mm of \
                  lateral displacement, not {:.2}°",
                 side.group_name(),
@@ -129,7 +133,7 @@ impl ContactPlacement {
                 hi.to_degrees(),
                 DISPLACEMENT_RANGE_M * 1e3,
                 delta_rad[j].to_degrees()
-            )
+            ))
         };
         if high.is_empty() {
             return Err(none(0, Side::High));

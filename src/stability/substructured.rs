@@ -38,8 +38,10 @@ use crate::eigen::synthesis::sub_system;
 use crate::eigen::{
     project, real_modes_with_progress, Progress, ProgressStage, RealModeSettings, RealModes,
 };
+use crate::error::ResultExt;
 use crate::fe::point::AttachmentPoint;
 use crate::fe::SystemMatrices;
+use crate::Error;
 
 /// Share groups (of [`share_groups`]) of the track whose masses are projected: the high rail
 /// and the sleepers, extras 1 and 2 of the reduction (0 is the damping). The low rail's is
@@ -86,12 +88,9 @@ impl SubstructuredModel {
     }
 
     /// ΦᵀCΦ of reduced vectors Φ: the kept equations' entries plus each substructure's block.
-    pub fn damping(&self, phi: &Mat<f64>) -> Result<Mat<f64>, String> {
+    pub fn damping(&self, phi: &Mat<f64>) -> crate::Result<Mat<f64>> {
         let track = self.track_rows(phi);
-        let blocks = self
-            .track
-            .project_extra(0, track)
-            .map_err(|e| e.to_string())?;
+        let blocks = self.track.project_extra(0, track)?;
         Ok(project(&self.reduced.damping, phi) + blocks)
     }
 
@@ -104,7 +103,7 @@ impl SubstructuredModel {
         phi: &Mat<f64>,
         mass_phi: &Mat<f64>,
         projected_mass: &Mat<f64>,
-    ) -> Result<Vec<Mat<f64>>, String> {
+    ) -> crate::Result<Vec<Mat<f64>>> {
         let track = self.track_rows(phi);
         let mut masses = component_mass_matrices(phi, mass_phi, &self.row_groups);
         // The track's part of ΦᵀMΦ (M joins no wheelset equation to the track).
@@ -113,10 +112,7 @@ impl SubstructuredModel {
             rest -= wheelset;
         }
         for (extra, &g) in PROJECTED_GROUPS.iter().enumerate() {
-            let blocks = self
-                .track
-                .project_extra(extra + 1, track)
-                .map_err(|e| e.to_string())?;
+            let blocks = self.track.project_extra(extra + 1, track)?;
             masses[g] = project(&self.kept_group_mass[extra], phi) + blocks;
             rest -= &masses[g];
         }
@@ -154,12 +150,17 @@ impl SubstructuredModel {
 
 /// The model reduced, its real modes to `config.solver.f_extract_hz` (their Sturm check against
 /// the whole assembled `system`), and the residual modes of the contact loads.
+///
+/// Errors: [`Error::InvalidInput`] for a track too short for `solver.substructures.bays`, the
+/// eigen solvers' [`Error::Eigen`] in the context of the step ("track substructures",
+/// "reduced model modes", "Sturm count of the whole model", "residual modes"),
+/// [`Error::Solver`] when the reduction's own checks fail.
 pub fn substructured_modes(
     built: &StabilityModel,
     system: &SystemMatrices,
     config: &StabilityConfig,
     progress: &mut dyn FnMut(Progress),
-) -> Result<(SubstructuredModel, RealModes, ResidualModes), String> {
+) -> crate::Result<(SubstructuredModel, RealModes, ResidualModes)> {
     let settings = &config.solver.substructures;
     let mut seconds = BTreeMap::new();
     let in_wheelset = wheelset_equations(built, system);
@@ -169,10 +170,11 @@ pub fn substructured_modes(
     let track = sub_system(system, &keep);
     let cuts = cut_positions_m(built, settings.bays);
     if cuts.is_empty() {
-        return Err(format!(
-            "solver.substructures.bays = {}: the track is too short to cut into substructures of that many bays",
+        return Err(Error::InvalidInput(format!(
+            "solver.substructures.bays = {}: the track is too short to cut into substructures \
+             of that many bays",
             settings.bays
-        ));
+        )));
     }
     let mut substructure = track_substructures(built, system, &track_equations, &cuts);
     let mut track_local = vec![None; system.size()];
@@ -213,7 +215,7 @@ pub fn substructured_modes(
             })
         },
     )
-    .map_err(|e| format!("track substructures: {e}"))?;
+    .context("track substructures")?;
     drop(track);
     for (name, s) in [
         "substructure_modes",
@@ -257,7 +259,7 @@ pub fn substructured_modes(
             })?;
             Ok(sparse(size, &entries))
         })
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<crate::Result<Vec<_>>>()?;
     seconds.insert("reduced_model".to_string(), t.elapsed().as_secs_f64());
 
     let t = Instant::now();
@@ -265,8 +267,8 @@ pub fn substructured_modes(
         max_frequency_hz: config.solver.f_extract_hz,
         ..config.solver.lanczos.clone()
     };
-    let mut real = real_modes_with_progress(&reduced, &lanczos, progress)
-        .map_err(|e| format!("reduced model modes: {e}"))?;
+    let mut real =
+        real_modes_with_progress(&reduced, &lanczos, progress).context("reduced model modes")?;
     seconds.insert("reduced_lanczos".to_string(), t.elapsed().as_secs_f64());
     seconds.insert(
         "reduced_lanczos_factorizations".to_string(),
@@ -278,7 +280,7 @@ pub fn substructured_modes(
             a.factor(omega_extract * omega_extract)
                 .map(|f| f.negative_pivots)
         })
-        .map_err(|e| format!("Sturm count of the whole model: {e}"))?;
+        .context("Sturm count of the whole model")?;
     seconds.insert("sturm_check".to_string(), t.elapsed().as_secs_f64());
     // The true count, which the reduced model's (its `found`) must equal.
     real.sturm.expected = full_count;
@@ -289,7 +291,9 @@ pub fn substructured_modes(
         .map(|load| {
             let mut vector = vec![0.0; size];
             for (eq, &v) in load.vector.iter().enumerate().filter(|(_, v)| **v != 0.0) {
-                let row = row_of_equation[eq].ok_or("a contact load lies inside a substructure")?;
+                let row = row_of_equation[eq].ok_or_else(|| {
+                    Error::Solver("a contact load lies inside a substructure".into())
+                })?;
                 vector[row] = v;
             }
             Ok(ResidualLoad {
@@ -297,14 +301,14 @@ pub fn substructured_modes(
                 depth: load.depth,
             })
         })
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<crate::Result<Vec<_>>>()?;
     let residual = ResidualModes::from_system(
         &reduced,
         &real.shapes,
         &loads,
         -1e-4 * omega_extract * omega_extract,
     )
-    .map_err(|e| format!("residual modes: {e}"))?;
+    .context("residual modes")?;
     seconds.insert("residual_modes".to_string(), t.elapsed().as_secs_f64());
 
     let substructures = &reduction.substructures;
@@ -402,7 +406,7 @@ fn reduced_model(
     row_of_equation: &[Option<usize>],
     in_wheelset: &[bool],
     track_offset: usize,
-) -> Result<SystemMatrices, String> {
+) -> crate::Result<SystemMatrices> {
     let size = track_offset + reduction.size();
     let with_wheelset = |i: usize, j: usize| in_wheelset[i] || in_wheelset[j];
     let shifted = |a: &SparseColMat<usize, f64>| -> Vec<Triplet<usize, usize, f64>> {
@@ -455,12 +459,13 @@ fn reduced_model(
 }
 
 /// The nonzero entries (i, j) of `a` with `wanted(i, j)`, in reduced numbering; an error when
-/// one of them has an end inside a substructure.
+/// one of them has an end inside a substructure ([`Error::Solver`]: the reduction kept too
+/// little).
 fn kept_entries(
     a: &SparseColMat<usize, f64>,
     row_of_equation: &[Option<usize>],
     wanted: impl Fn(usize, usize) -> bool,
-) -> Result<Vec<Triplet<usize, usize, f64>>, String> {
+) -> crate::Result<Vec<Triplet<usize, usize, f64>>> {
     let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
     let mut entries = Vec::new();
     for j in 0..a.ncols() {
@@ -472,9 +477,9 @@ fn kept_entries(
             match (row_of_equation[i], row_of_equation[j]) {
                 (Some(r), Some(c)) => entries.push(Triplet::new(r, c, values[p])),
                 _ => {
-                    return Err(format!(
+                    return Err(Error::Solver(format!(
                         "equations {i} and {j} are joined across a substructure's boundary"
-                    ))
+                    )))
                 }
             }
         }

@@ -21,9 +21,11 @@ use crate::eigen::synthesis::{
     coupling_across, sub_system, synthesize_with_residual_modes, ComponentBasis,
 };
 use crate::eigen::{mode_cache, real_modes_with_progress, Progress, RealModeSettings, RealModes};
+use crate::error::ResultExt;
 use crate::fe::point::{relative_along, DofCombination};
 use crate::fe::SystemMatrices;
 use crate::wheelset::{AXLE_GROUP, HIGH_WHEEL_GROUP, LOW_WHEEL_GROUP};
+use crate::Error;
 
 /// Krylov blocks of residual vectors per contact load: the static flexibility and three
 /// dynamic corrections (docs/numerics.md: one block left 4e−4 in ξ, four leave 6e−7).
@@ -46,21 +48,28 @@ pub const NODE_RESIDUAL_MODE_DEPTH: usize = 1;
 
 /// The coupled model's real modes to `config.solver.f_extract_hz` by synthesis, and the
 /// residual modes of the contact loads; `system` is the assembled coupled model of `built`.
+///
+/// Errors: the eigen solvers' [`Error::Eigen`] (a component's in the context "wheelset
+/// modes", "track residual vectors", …), [`Error::InvalidInput`] when more than the contact
+/// springs join wheelset and track, [`Error::Solver`] when the uncoupled model's equations
+/// differ from the coupled one's.
 pub fn synthesized_modes(
     built: &StabilityModel,
     system: &SystemMatrices,
     config: &StabilityConfig,
     progress: &mut dyn FnMut(Progress),
-) -> Result<(RealModes, ResidualModes, SynthesisSummary), String> {
+) -> crate::Result<(RealModes, ResidualModes, SynthesisSummary)> {
     let mut uncoupled = built.model.clone();
     let mut contact_springs = built.contact_springs;
     contact_springs.sort_unstable();
     for &i in contact_springs.iter().rev() {
         uncoupled.springs.remove(i);
     }
-    let free = uncoupled.assemble().map_err(|e| e.to_string())?;
+    let free = uncoupled.assemble()?;
     if free.size() != system.size() {
-        return Err("the uncoupled model numbers its equations differently".into());
+        return Err(Error::Solver(
+            "the uncoupled model numbers its equations differently".into(),
+        ));
     }
     let in_wheelset = wheelset_equations(built, &free);
     check_uncoupled(&free, &in_wheelset)?;
@@ -105,7 +114,7 @@ pub fn synthesized_modes(
                     })
                 };
                 let modes = real_modes_with_progress(&component, &settings, &mut cumulative)
-                    .map_err(|e| format!("{name} modes: {e}"))?;
+                    .with_context(|| format!("{name} modes"))?;
                 if let Some(dir) = &cache_dir {
                     // A failed store only costs a recomputation next time.
                     let _ = mode_cache::store(dir, &key, &modes);
@@ -122,7 +131,7 @@ pub fn synthesized_modes(
             .filter(|load| load.vector.iter().any(|&v| v != 0.0))
             .collect();
         let residual = residual_vectors(&component, &modes.shapes, &local_loads, static_shift)
-            .map_err(|e| format!("{name} residual vectors: {e}"))?;
+            .with_context(|| format!("{name} residual vectors"))?;
         let (n, m, r) = (equations.len(), modes.len(), residual.ncols());
         modes_before += m;
         let vectors = Mat::from_fn(n, m + r, |i, k| {
@@ -145,8 +154,7 @@ pub fn synthesized_modes(
     let ritz_size = bases.iter().map(|b| b.vectors.ncols()).sum();
     let loads = contact_loads(built, system, RESIDUAL_MODE_DEPTH, NODE_RESIDUAL_MODE_DEPTH);
     let (modes, residual_modes) =
-        synthesize_with_residual_modes(system, &bases, config.solver.f_extract_hz, &loads)
-            .map_err(|e| e.to_string())?;
+        synthesize_with_residual_modes(system, &bases, config.solver.f_extract_hz, &loads)?;
     Ok((
         modes,
         residual_modes,
@@ -173,12 +181,14 @@ pub fn wheelset_equations(built: &StabilityModel, system: &SystemMatrices) -> Ve
 }
 
 /// Errors when anything but the contact springs joins wheelset and track.
-fn check_uncoupled(free: &SystemMatrices, in_wheelset: &[bool]) -> Result<(), String> {
+fn check_uncoupled(free: &SystemMatrices, in_wheelset: &[bool]) -> crate::Result<()> {
     let matrices = [&free.stiffness, &free.mass, &free.damping];
     match coupling_across(&matrices, |e| Some(usize::from(in_wheelset[e]))) {
-        Some(_) => Err(
-            "the wheelset and the track are joined by more than the contact springs: use solver.real_modes = \"lanczos\"".into(),
-        ),
+        Some(_) => Err(Error::InvalidInput(
+            "the wheelset and the track are joined by more than the contact springs: use \
+             solver.real_modes = \"lanczos\""
+                .into(),
+        )),
         None => Ok(()),
     }
 }

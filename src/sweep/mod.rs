@@ -343,7 +343,7 @@ impl Sweep {
                 curve.validate().map_err(|e| format!("at {}: {e}", at()))?;
             } else {
                 self.overridden(self.base_op, &values)
-                    .and_then(|op| op.validate())
+                    .and_then(|op| Ok(op.validate()?))
                     .map_err(|e| format!("at {}: {e}", at()))?;
             }
         }

@@ -172,7 +172,7 @@ impl Plan {
             let first_op = op_of(group.members[0]);
             stats.lock().expect("stats").model_builds += 1;
             let prepared = catch_unwind(AssertUnwindSafe(|| {
-                PreparedAnalysis::new(&group.config, &first_op, &mut |_| {})
+                PreparedAnalysis::new(&group.config, &first_op, &mut |_| {}).map_err(String::from)
             }))
             .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
             let prepared = match prepared {
@@ -198,7 +198,9 @@ impl Plan {
                     }
                 }
                 let result = catch_unwind(AssertUnwindSafe(|| {
-                    prepared.analyse_with(&op, ShareScope::UnstableAndLeastDamped)
+                    prepared
+                        .analyse_with(&op, ShareScope::UnstableAndLeastDamped)
+                        .map_err(String::from)
                 }))
                 .unwrap_or_else(|panic| Err(format!("internal error: {}", panic_text(&panic))));
                 match result {
