@@ -8,7 +8,6 @@
 
 use crate::eigen::matrix_market::MatrixMarketError;
 use crate::eigen::EigenError;
-use crate::fe::ModelError;
 use crate::fmi::FmiError;
 use corrugation_vehicle::VehicleError;
 use std::path::PathBuf;
@@ -58,9 +57,11 @@ pub enum Error {
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
     /// A finite-element model that cannot be built or assembled (a mesh, an element, a
-    /// wheel's drawing); the message names the item.
-    #[error(transparent)]
-    Model(#[from] ModelError),
+    /// wheel's drawing): the message of `fe::ModelError`, which names the item. Its
+    /// conversion lives in `fe::model`, so that this file does not import the finite
+    /// elements that use it.
+    #[error("{0}")]
+    Model(String),
     /// The FMI host.
     #[error(transparent)]
     Fmi(#[from] FmiError),

@@ -7,7 +7,7 @@ use corrugation::eigen::EigenError;
 use corrugation::fe::beam::BeamSection;
 use corrugation::fe::{Material, Model};
 use corrugation::stability::model_size::ModelSizeEstimate;
-use corrugation::stability::StabilityConfig;
+use corrugation::stability::{NormalForce, OperatingPoint, StabilityConfig};
 use corrugation::Error;
 use faer::Mat;
 
@@ -162,4 +162,33 @@ fn a_model_that_cannot_be_assembled_converts_to_error_model() {
     let e: Error = Model::new().assemble().unwrap_err().into();
     assert!(matches!(e, Error::Model(_)), "{e:?}");
     assert_eq!(e.to_string(), "the model has no free DOFs");
+}
+
+#[test]
+fn an_operating_point_names_the_wheel_as_the_context_of_its_bad_value() {
+    let fig4 = OperatingPoint::paper_fig4();
+    let mut op = fig4;
+    op.low.contact_angle_rad = 80.0_f64.to_radians();
+    let e = op.validate().unwrap_err();
+    assert!(
+        matches!(&e, Error::Context { context, source }
+            if context == "low wheel" && matches!(**source, Error::InvalidInput(_))),
+        "{e:?}"
+    );
+    assert!(e.is_input());
+    let mut op = fig4;
+    op.high.normal_force = NormalForce::Given(90e3);
+    assert!(matches!(op.validate(), Err(Error::InvalidInput(_))));
+    op.low.normal_force = NormalForce::Given(-1.0);
+    let e = op.validate().unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "low wheel: normal force must be > 0 N, got -1"
+    );
+    assert!(
+        matches!(e.root(), Error::OutOfRange { parameter, value, .. }
+        if parameter == "normal force" && *value == -1.0)
+    );
+    let e = fig4.with_mu(f64::NAN).validate().unwrap_err();
+    assert!(matches!(&e, Error::OutOfRange { parameter, .. } if parameter == "mu"));
 }

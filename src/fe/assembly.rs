@@ -15,8 +15,8 @@
 use faer::sparse::{SparseColMat, Triplet};
 
 use super::dofs::DofMap;
-use super::model::ModelError;
 use super::point::DofCombination;
+use crate::Error;
 
 /// Which matrix a contribution goes to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -123,8 +123,9 @@ impl Assembler {
         }
     }
 
-    /// Builds the sparse matrices, summing duplicates.
-    pub fn finish(self) -> Result<SystemMatrices, ModelError> {
+    /// Builds the sparse matrices, summing duplicates; an [`Error::Model`] when the triplets do
+    /// not form them.
+    pub fn finish(self) -> crate::Result<SystemMatrices> {
         let n = self.dofs.equation_count();
         let [mass, damping, stiffness, friction] = self.triplets;
         let zeros = |t: &[Triplet<usize, usize, f64>]| {
@@ -134,7 +135,7 @@ impl Assembler {
         };
         let build = |triplets: &[Triplet<usize, usize, f64>]| {
             SparseColMat::<usize, f64>::try_new_from_triplets(n, n, triplets)
-                .map_err(|e| ModelError(format!("sparse assembly failed: {e:?}")))
+                .map_err(|e| Error::Model(format!("sparse assembly failed: {e:?}")))
         };
         let mass_pattern = zeros(&mass);
         let mut mass_on_union = mass;
@@ -146,7 +147,7 @@ impl Assembler {
         if mass.symbolic().col_ptr() != stiffness.symbolic().col_ptr()
             || mass.symbolic().row_idx() != stiffness.symbolic().row_idx()
         {
-            return Err(ModelError(
+            return Err(Error::Model(
                 "internal: M and K were not assembled on one sparsity pattern".into(),
             ));
         }

@@ -64,6 +64,12 @@ impl std::fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+impl From<ModelError> for crate::Error {
+    fn from(e: ModelError) -> Self {
+        crate::Error::Model(e.0)
+    }
+}
+
 impl From<PointError> for ModelError {
     fn from(e: PointError) -> Self {
         ModelError(e.0)
@@ -323,7 +329,7 @@ impl Model {
                 &g,
             );
         }
-        asm.finish()
+        asm.finish().map_err(|e| ModelError(e.to_string()))
     }
 
     fn element_dofs(
