@@ -56,6 +56,12 @@ pub enum Error {
     /// The vehicle's profiles, contact and curving.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
+    /// A finite-element model that cannot be built or assembled (a mesh, an element, a
+    /// wheel's drawing): the message of `fe::ModelError`, which names the item. Its
+    /// conversion lives in `fe::model`, so that this file does not import the finite
+    /// elements that use it.
+    #[error("{0}")]
+    Model(String),
     /// The FMI host.
     #[error(transparent)]
     Fmi(#[from] FmiError),
@@ -88,9 +94,6 @@ pub enum Error {
     /// engine lost, a report that does not serialise): a bug to report, not the user's input.
     #[error("{0}")]
     Internal(String),
-    /// A message not yet given a category (being migrated from `Result<_, String>`).
-    #[error("{0}")]
-    Message(String),
 }
 
 impl Error {
@@ -163,18 +166,6 @@ impl<T, E: Into<Error>> ResultExt<T> for std::result::Result<T, E> {
 
     fn with_context<C: Into<String>>(self, context: impl FnOnce() -> C) -> Result<T> {
         self.map_err(|e| e.into().context(context()))
-    }
-}
-
-impl From<String> for Error {
-    fn from(message: String) -> Self {
-        Error::Message(message)
-    }
-}
-
-impl From<Error> for String {
-    fn from(error: Error) -> Self {
-        error.to_string()
     }
 }
 

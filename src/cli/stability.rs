@@ -86,9 +86,9 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     if let Some(profile) = &args.rail_profile {
         config.rail_profile.clone_from(profile);
     }
-    config.validate().map_err(CliError)?;
+    config.validate().map_err(CliError::from)?;
     if args.dry_run {
-        let estimate = ModelSizeEstimate::of(&config).map_err(CliError)?;
+        let estimate = ModelSizeEstimate::of(&config).map_err(CliError::from)?;
         if args.json {
             println!("{}", to_json(&estimate)?);
         } else {
@@ -99,8 +99,8 @@ pub fn run(args: &StabilityArgs) -> CliResult {
     let op = operating_point(&args.point, config.mu)?;
     let started = std::time::Instant::now();
     let mut progress = progress_on_stderr(started);
-    let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError)?;
-    let report = prepared.analyse(&op).map_err(CliError)?;
+    let prepared = PreparedAnalysis::new(&config, &op, &mut progress).map_err(CliError::from)?;
+    let report = prepared.analyse(&op).map_err(CliError::from)?;
     if let Some(dir) = &args.vtk {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
@@ -157,7 +157,7 @@ pub fn operating_point(point: &OperatingPointArgs, mu: f64) -> Result<OperatingP
             given(rows.normal_force)?,
             given(rows.wheel_position)?.map(|mm| mm * 1e-3),
         )
-        .map_err(CliError)
+        .map_err(CliError::from)
     };
     let traction = |row: &Parameter| Ok::<_, CliError>(given(row)?.map(f64::to_radians));
     let mut op = OperatingPoint {
@@ -171,7 +171,7 @@ pub fn operating_point(point: &OperatingPointArgs, mu: f64) -> Result<OperatingP
         traction(wheel_rows(Side::High).traction_angle)?,
         traction(wheel_rows(Side::Low).traction_angle)?,
     );
-    op.validated().map_err(CliError)
+    op.validated().map_err(CliError::from)
 }
 
 /// The human-readable report.

@@ -149,13 +149,13 @@ pub fn operating_point_from_solution(
     mu: f64,
 ) -> Result<OperatingPoint> {
     let leading = leading_contacts(solution)?;
-    let op = OperatingPoint {
+    OperatingPoint {
         high: wheel_point(leading, Side::High, LEADING[0])?,
         low: wheel_point(leading, Side::Low, LEADING[1])?,
         speed_mps: solution.curve.speed_mps,
         mu,
-    };
-    Ok(op.validated()?)
+    }
+    .validated()
 }
 
 /// Solves the curving of `vehicle` on `curve` and returns the leading wheelset's operating
