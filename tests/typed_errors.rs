@@ -11,7 +11,6 @@ use corrugation::run::{analyse_with_fmu, FmuRequest};
 use corrugation::stability::{OperatingPoint, StabilityConfig};
 use corrugation::sweep::{parse_spec, parse_specs, run_to_csv, Sweep};
 use corrugation::Error;
-use corrugation_vehicle::vehicle::Vehicle;
 
 #[test]
 fn a_sweep_value_outside_its_domain_is_out_of_domain_naming_the_parameter() {
@@ -92,12 +91,7 @@ fn a_sweep_into_a_missing_directory_is_an_io_error_naming_the_lock_file() {
 }
 
 fn defaults() -> RowDefaults {
-    RowDefaults {
-        vehicle: Vehicle::default(),
-        vehicle_file: None,
-        mu: None,
-        gauge_mm: 1440.0,
-    }
+    RowDefaults::default()
 }
 
 #[test]

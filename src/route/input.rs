@@ -70,6 +70,19 @@ pub struct RowDefaults {
     pub gauge_mm: f64,
 }
 
+impl Default for RowDefaults {
+    /// The built-in vehicle with its own μ, on the paper's gauge (1440 mm): `corrugation
+    /// route`'s defaults.
+    fn default() -> Self {
+        Self {
+            vehicle: Vehicle::default(),
+            vehicle_file: None,
+            mu: None,
+            gauge_mm: 1440.0,
+        }
+    }
+}
+
 /// A row's resolved inputs: the curve, the vehicle it runs (its μ and profiles set) and the μ.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RowInput {
@@ -211,11 +224,8 @@ pub fn resolve_row(row: &RawRow, defaults: &RowDefaults, base: &Path) -> Result<
     corrugation_vehicle::wheel_profile(&vehicle.contact.wheel_profile).context("wheel_profile")?;
     corrugation_vehicle::rail_profile(&vehicle.contact.rail_profile).context("rail_profile")?;
     let curve = Curve {
-        radius_m,
-        speed_mps: speed_kmh / 3.6,
-        cant_m: cant_mm * 1e-3,
         gauge_m: gauge_mm * 1e-3,
-        ..Curve::paper()
+        ..Curve::from_radius_cant_speed(radius_m, cant_mm, speed_kmh)
     };
     curve.validate()?;
     Ok(RowInput { curve, vehicle, mu })
@@ -226,12 +236,7 @@ mod tests {
     use super::*;
 
     fn defaults() -> RowDefaults {
-        RowDefaults {
-            vehicle: Vehicle::default(),
-            vehicle_file: None,
-            mu: None,
-            gauge_mm: 1440.0,
-        }
+        RowDefaults::default()
     }
 
     #[test]

@@ -24,12 +24,7 @@ fn main() {
         let (mut failed, mut lifted) = (0, 0);
         for cant_mm in CANTS_MM {
             for speed_kmh in SPEEDS_KMH {
-                let curve = Curve {
-                    radius_m,
-                    speed_mps: speed_kmh / 3.6,
-                    cant_m: cant_mm / 1e3,
-                    ..Curve::paper()
-                };
+                let curve = Curve::from_radius_cant_speed(radius_m, cant_mm, speed_kmh);
                 match curve_report(&vehicle, &curve) {
                     Ok(_) => {}
                     Err(e @ VehicleError::WheelLift { .. }) => {

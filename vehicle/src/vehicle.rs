@@ -242,6 +242,17 @@ impl Curve {
         }
     }
 
+    /// A curve of radius `radius_m` (m), cant `cant_mm` (mm) and speed `speed_kmh` (km/h), the
+    /// units of the command line and of route files, with the paper's cant base and gauge.
+    pub fn from_radius_cant_speed(radius_m: f64, cant_mm: f64, speed_kmh: f64) -> Self {
+        Self {
+            radius_m,
+            speed_mps: speed_kmh / 3.6,
+            cant_m: cant_mm * 1e-3,
+            ..Self::paper()
+        }
+    }
+
     /// Checks R > 0, v ≥ 0, |cant| ≤ 200 mm, gauge in range.
     pub fn validate(&self) -> Result<()> {
         positive("radius_m", self.radius_m)?;

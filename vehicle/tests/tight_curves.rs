@@ -7,12 +7,7 @@ use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use corrugation_vehicle::{curve_report, curving_solver, VehicleError};
 
 fn curve(radius_m: f64, cant_mm: f64, speed_kmh: f64) -> Curve {
-    Curve {
-        radius_m,
-        cant_m: cant_mm / 1e3,
-        speed_mps: speed_kmh / 3.6,
-        ..Curve::paper()
-    }
+    Curve::from_radius_cant_speed(radius_m, cant_mm, speed_kmh)
 }
 
 /// Solves the curve and re-evaluates the equilibrium of the reported state: every force

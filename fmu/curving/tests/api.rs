@@ -13,6 +13,7 @@ use corrugation::fmi::Fmu;
 use corrugation::stability::curve_operating_point;
 use corrugation_fmi2::fmi2Status;
 use corrugation_fmu_curving::variables::{variables, N_WHEELSETS};
+use corrugation_vehicle::side::Side;
 use corrugation_vehicle::vehicle::{Curve, Vehicle};
 use support::capi::{
     check_bad_state_bytes, check_calls_out_of_order, check_instantiate_free_cycles,
@@ -77,8 +78,21 @@ fn expected(curve: &Curve, k: usize) -> Vec<(String, f64)> {
             ),
             (format!("yOverQ{side}"), c.y_over_q),
         ]);
-        // The report's own numbers, to the mapping (no second formula).
-        assert_eq!(input.contact_angle_deg(), c.contact_angle_deg);
+        // The solution's own numbers, to the mapping (no second formula): the same radians
+        // and newtons; the report's degrees are the same angle (rad.to_degrees(), where the
+        // mapping's degrees are those that give back the radians exactly: within 2 ulps).
+        let principal = solution.contacts[k - 1]
+            .principal(if side == "High" {
+                Side::High
+            } else {
+                Side::Low
+            })
+            .unwrap();
+        assert_eq!(input.contact_angle_rad, principal.point.contact_angle);
+        assert!(
+            (input.contact_angle_deg() - c.contact_angle_deg).abs()
+                <= 4.0 * f64::EPSILON * c.contact_angle_deg.abs()
+        );
         assert_eq!(input.normal_force.given(), Some(c.normal_force_n));
     }
     out.push((
