@@ -192,3 +192,27 @@ fn an_operating_point_names_the_wheel_as_the_context_of_its_bad_value() {
     let e = fig4.with_mu(f64::NAN).validate().unwrap_err();
     assert!(matches!(&e, Error::OutOfRange { parameter, .. } if parameter == "mu"));
 }
+
+#[test]
+fn a_track_built_with_a_bad_parameter_says_which_and_stays_out_of_range() {
+    use corrugation::track::{build_track, RailMesh, RailModel, TrackParameters};
+    let params = TrackParameters {
+        krv_n_per_m: -5.0,
+        ..TrackParameters::default()
+    };
+    let e = build_track(
+        &mut Model::new(),
+        &params,
+        RailModel::Beam,
+        &RailMesh::default(),
+    )
+    .expect_err("a negative KRV");
+    assert_eq!(
+        e.to_string(),
+        "track parameter KRV must be finite and > 0, got -5"
+    );
+    assert!(
+        matches!(&e, Error::OutOfRange { parameter, .. } if parameter == "track parameter KRV"),
+        "{e:?}"
+    );
+}

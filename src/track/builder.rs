@@ -194,8 +194,8 @@ pub fn build_track(
     params: &TrackParameters,
     rail_model: RailModel,
     mesh: &RailMesh,
-) -> Result<Track, ModelError> {
-    params.validate().map_err(|e| ModelError(e.to_string()))?;
+) -> crate::Result<Track> {
+    params.validate()?;
     mesh.validate()?;
     let half = 0.5 * params.track_length_m;
     let sleeper_x = params.sleeper_positions_m();
