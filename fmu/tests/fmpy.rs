@@ -16,13 +16,12 @@ mod support;
 
 use std::process::Command;
 use support::python::{fmpy_python, run};
-use support::{cdylib, SMALL_CONFIG};
+use support::{cdylib, operating_point_of_inputs, SMALL_CONFIG};
 
 use corrugation::fmi::archive::TempDir;
 use corrugation::fmi::package::package;
 use corrugation::fmi::ModelDescription;
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelPoint};
-use corrugation::wheelset::Side;
+use corrugation::stability::{PreparedAnalysis, StabilityConfig};
 
 /// Normal forces set as start values (N).
 const NORMAL_FORCES: [(&str, f64); 2] =
@@ -141,32 +140,15 @@ fn fmpy_validates_and_simulates_the_fmu_like_the_library() {
             .or_else(|| md.variable(name)?.start.as_ref()?.as_f64())
             .unwrap_or_else(|| panic!("no start value for {name}"))
     };
-    let wheel = |side: &str, alpha: f64| {
-        WheelPoint::from_degrees(
-            if side == "High" {
-                Side::High
-            } else {
-                Side::Low
-            },
-            start(&format!("contactAngle{side}")),
-            alpha,
-            [
-                start(&format!("lateralCreepSign{side}")),
-                start(&format!("longitudinalCreepSign{side}")),
-            ],
-            start(&format!("saturation{side}")),
-            Some(start(&format!("normalForce{side}"))),
-            None,
-        )
-        .unwrap()
-    };
     let mut config = StabilityConfig::from_toml_str(SMALL_CONFIG).unwrap();
     config.track.track_length_m = 2.4;
-    let op = |high: f64, low: f64| OperatingPoint {
-        high: wheel("High", high),
-        low: wheel("Low", low),
-        speed_mps: start("speed"),
-        mu: config.mu,
+    let op = |high: f64, low: f64| {
+        operating_point_of_inputs(|name| match name {
+            "tractionAngleHigh" => high,
+            "tractionAngleLow" => low,
+            "mu" => config.mu,
+            _ => start(name),
+        })
     };
     let prepared =
         PreparedAnalysis::new(&config, &op(0.0, 0.0).with_mu(config.mu), &mut |_| {}).unwrap();

@@ -18,13 +18,12 @@ mod support;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
-use support::{cdylib, workspace_root, SMALL_CONFIG};
+use support::{cdylib, operating_point_of_inputs, workspace_root, SMALL_CONFIG};
 
 use corrugation::fmi::archive::{read_entries, write_zip, TempDir};
 use corrugation::fmi::package::package;
 use corrugation::fmi::{Causality, FmiError, Fmu, InstantiateOptions, Status, Value, VariableType};
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelPoint};
-use corrugation::wheelset::Side;
+use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig};
 
 /// Our FMU, packaged once per test process.
 fn packaged() -> &'static Path {
@@ -387,31 +386,7 @@ fn operating_point(fmu: &Fmu, set: &[(&str, f64)]) -> OperatingPoint {
             .or_else(|| md.variable(name)?.start.as_ref()?.as_f64())
             .unwrap_or_else(|| panic!("no start value for {name}"))
     };
-    let wheel = |side: &str| {
-        WheelPoint::from_degrees(
-            if side == "High" {
-                Side::High
-            } else {
-                Side::Low
-            },
-            value(&format!("contactAngle{side}")),
-            value(&format!("tractionAngle{side}")),
-            [
-                value(&format!("lateralCreepSign{side}")),
-                value(&format!("longitudinalCreepSign{side}")),
-            ],
-            value(&format!("saturation{side}")),
-            Some(value(&format!("normalForce{side}"))),
-            None,
-        )
-        .unwrap()
-    };
-    OperatingPoint {
-        high: wheel("High"),
-        low: wheel("Low"),
-        speed_mps: value("speed"),
-        mu: value("mu"),
-    }
+    operating_point_of_inputs(value)
 }
 
 #[test]

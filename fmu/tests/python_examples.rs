@@ -16,13 +16,12 @@ mod support;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
-use support::{cdylib, deps_dir, workspace_root, SMALL_CONFIG};
+use support::{cdylib, deps_dir, operating_point_of_inputs, workspace_root, SMALL_CONFIG};
 
 use corrugation::fmi::archive::{read_entries, TempDir};
 use corrugation::fmi::package::package;
 use corrugation::fmi::ModelDescription;
-use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig, WheelPoint};
-use corrugation::wheelset::Side;
+use corrugation::stability::{OperatingPoint, PreparedAnalysis, StabilityConfig};
 
 /// The `--quick` grid of the scripts, in their canonical row order (α outer, μ inner).
 const QUICK_POINTS: [(f64, f64); 4] = [(0.0, 0.3), (0.0, 0.5), (60.0, 0.3), (60.0, 0.5)];
@@ -143,31 +142,11 @@ fn operating_point(md: &ModelDescription, alpha: f64, mu: f64) -> OperatingPoint
             .and_then(|v| v.start.as_ref()?.as_f64())
             .unwrap_or_else(|| panic!("no start value for {name}"))
     };
-    let wheel = |side: &str| {
-        WheelPoint::from_degrees(
-            if side == "High" {
-                Side::High
-            } else {
-                Side::Low
-            },
-            start(&format!("contactAngle{side}")),
-            alpha,
-            [
-                start(&format!("lateralCreepSign{side}")),
-                start(&format!("longitudinalCreepSign{side}")),
-            ],
-            start(&format!("saturation{side}")),
-            Some(start(&format!("normalForce{side}"))),
-            None,
-        )
-        .unwrap()
-    };
-    OperatingPoint {
-        high: wheel("High"),
-        low: wheel("Low"),
-        speed_mps: start("speed"),
-        mu,
-    }
+    operating_point_of_inputs(|name| match name {
+        "tractionAngleHigh" | "tractionAngleLow" => alpha,
+        "mu" => mu,
+        _ => start(name),
+    })
 }
 
 #[test]

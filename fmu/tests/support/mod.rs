@@ -6,6 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use corrugation::fmi::package::CDYLIB_FILE_NAME;
+use corrugation::stability::{OperatingPoint, WheelPoint};
+use corrugation::wheelset::Side;
 
 /// The small configuration (2.4 m of track, a coarse wheelset), shared with the main
 /// crate's integration tests.
@@ -71,4 +73,32 @@ pub fn cdylib_named(file: &str) -> PathBuf {
         .find(|p| p.is_file())
         .cloned()
         .unwrap_or_else(|| panic!("{file} is in none of {candidates:?}"))
+}
+
+/// The operating point the stability FMU analyses from its inputs, each read by its FMU
+/// variable name through `value` (contactAngle, tractionAngle, the creep signs, saturation and
+/// normalForce of each wheel, speed, mu), the contact positions left to the placement: the
+/// test's own reading of the variable table, to compare the FMU with the library.
+pub fn operating_point_of_inputs(value: impl Fn(&str) -> f64) -> OperatingPoint {
+    let wheel = |side: Side, name: &str| {
+        WheelPoint::from_degrees(
+            side,
+            value(&format!("contactAngle{name}")),
+            value(&format!("tractionAngle{name}")),
+            [
+                value(&format!("lateralCreepSign{name}")),
+                value(&format!("longitudinalCreepSign{name}")),
+            ],
+            value(&format!("saturation{name}")),
+            Some(value(&format!("normalForce{name}"))),
+            None,
+        )
+        .unwrap()
+    };
+    OperatingPoint {
+        high: wheel(Side::High, "High"),
+        low: wheel(Side::Low, "Low"),
+        speed_mps: value("speed"),
+        mu: value("mu"),
+    }
 }
